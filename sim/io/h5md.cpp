@@ -1,0 +1,425 @@
+#include "h5md.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+namespace granular::h5md {
+namespace fs = std::filesystem;
+using h5::Error;
+using h5::Location;
+
+namespace {
+
+constexpr const char* kLength = "sigma_0";
+constexpr const char* kTime = "sqrt(m/k_n)";
+constexpr const char* kVelocity = "sigma_0/sqrt(m/k_n)";
+constexpr const char* kAngular = "1/sqrt(m/k_n)";
+constexpr const char* kParticles = "particles/all";
+constexpr const char* kLeesEdwards = "particles/all/lees_edwards";
+
+// H5MD time-dependent element: a group with step, time and value (value rows of `row` shape).
+void create_element(const Location& parent, const std::string& name, hid_t type,
+                    const std::vector<hsize_t>& row, const std::string& unit, hsize_t chunk_rows) {
+  Location g = parent.require_group(name);
+  g.create_extendable("step", H5T_NATIVE_INT64, {}, chunk_rows);
+  g.create_extendable("time", H5T_NATIVE_DOUBLE, {}, chunk_rows);
+  g.create_extendable("value", type, row, chunk_rows);
+  hid_t v = H5Dopen2(g.id(), "value", H5P_DEFAULT);
+  Location vv(g.file(), g.child_path("value"), h5::Handle(v, H5Dclose));
+  if (!unit.empty()) vv.attr("unit", unit);
+  hid_t tt = H5Dopen2(g.id(), "time", H5P_DEFAULT);
+  Location tl(g.file(), g.child_path("time"), h5::Handle(tt, H5Dclose));
+  tl.attr("unit", std::string(kTime));
+}
+
+Location open_dataset(const Location& parent, const std::string& name) {
+  if (!parent.exists(name)) throw Error(parent.file(), parent.child_path(name), "dataset not found");
+  hid_t d = H5Dopen2(parent.id(), name.c_str(), H5P_DEFAULT);
+  if (d < 0) throw Error(parent.file(), parent.child_path(name), "not a dataset");
+  return Location(parent.file(), parent.child_path(name), h5::Handle(d, H5Dclose));
+}
+
+void append_element(const Location& parent, const std::string& name, std::int64_t step, double time,
+                    const double* value, hsize_t row_size) {
+  Location g = parent.group(name);
+  g.append("step", &step, 1, 1);
+  g.append("time", &time, 1, 1);
+  g.append("value", value, 1, row_size);
+}
+
+void append_element(const Location& parent, const std::string& name, std::int64_t step, double time,
+                    const std::int64_t* value, hsize_t row_size) {
+  Location g = parent.group(name);
+  g.append("step", &step, 1, 1);
+  g.append("time", &time, 1, 1);
+  g.append("value", value, 1, row_size);
+}
+
+void fsync_path(const std::string& path, bool directory) {
+  int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+Writer::Writer(std::string path, FileHeader header) : path_(std::move(path)) {
+  for (const auto& s : header.series) series_names_.push_back(s.name);
+  header_ = std::move(header);
+}
+
+Writer::Writer(std::string path) : path_(std::move(path)) {
+  Reader r(path_);
+  series_names_ = r.series_names();
+}
+
+void Writer::add_series(std::int64_t step, double time, const std::vector<double>& values) {
+  if (values.size() != series_names_.size())
+    throw Error(path_, "observables", "series row has the wrong number of values");
+  series_step_.push_back(step);
+  series_time_.push_back(time);
+  series_values_.insert(series_values_.end(), values.begin(), values.end());
+}
+
+void Writer::add_frame(const Frame& frame) { frames_.push_back(frame); }
+void Writer::set_checkpoint(Checkpoint checkpoint) { checkpoint_ = std::move(checkpoint); }
+void Writer::set_table(const std::string& name, Table table) { tables_[name] = std::move(table); }
+void Writer::set_attrs(const std::string& group, const std::map<std::string, double>& numbers,
+                       const std::map<std::string, std::string>& strings) {
+  auto& a = attrs_[group];
+  for (const auto& [k, v] : numbers) a.first[k] = v;
+  for (const auto& [k, v] : strings) a.second[k] = v;
+}
+
+void Writer::create_layout(const Location& root) const {
+  const FileHeader& h = *header_;
+  const hsize_t n = h.particles.size();
+  Location meta = root.require_group("h5md");
+  meta.attr("version", std::vector<int>{1, 1});
+  Location author = meta.require_group("author");
+  author.attr("name", h.provenance.count("author") ? h.provenance.at("author") : std::string("unknown"));
+  Location creator = meta.require_group("creator");
+  creator.attr("name", std::string("granular"));
+  creator.attr("version", h.provenance.count("version") ? h.provenance.at("version") : std::string("unknown"));
+  Location le_module = meta.require_group("modules/lees_edwards");
+  le_module.attr("version", std::vector<int>{1, 0});
+
+  Location all = root.require_group(kParticles);
+  Location box = all.require_group("box");
+  box.attr("dimension", std::int64_t{2});
+  box.attr("boundary", std::vector<std::string>{"periodic", "periodic"});
+  box.write("edges", std::vector<double>{h.box_length, h.box_length}, {2});
+  open_dataset(box, "edges").attr("unit", std::string(kLength));
+
+  all.write("diameter", h.particles.diameter, {n});
+  open_dataset(all, "diameter").attr("unit", std::string(kLength));
+  all.write("mass", h.particles.mass, {n});
+  open_dataset(all, "mass").attr("unit", std::string("m"));
+  all.write("species", h.particles.species, {n});
+  all.write("id", h.particles.id, {n});
+
+  create_element(all, "position", H5T_NATIVE_DOUBLE, {n, 2}, kLength, 1);
+  create_element(all, "velocity", H5T_NATIVE_DOUBLE, {n, 2}, kVelocity, 1);
+  open_dataset(all.group("velocity"), "value").attr("frame", std::string("lab"));
+  create_element(all, "angular_velocity", H5T_NATIVE_DOUBLE, {n}, kAngular, 1);
+
+  Location le = root.require_group(kLeesEdwards);
+  create_element(le, "offset", H5T_NATIVE_DOUBLE, {}, kLength, 64);
+  create_element(le, "direction", H5T_NATIVE_INT64, {}, "", 64);
+  create_element(le, "normal", H5T_NATIVE_INT64, {}, "", 64);
+  create_element(le, "strain", H5T_NATIVE_DOUBLE, {}, "1", 64);
+  create_element(le, "shear_rate", H5T_NATIVE_DOUBLE, {}, kAngular, 64);
+
+  Location obs = root.require_group("observables");
+  std::string order;
+  for (const auto& s : h.series) {
+    create_element(obs, s.name, H5T_NATIVE_DOUBLE, {}, s.unit, 1024);
+    order += (order.empty() ? "" : ",") + s.name;
+  }
+  obs.attr("series_order", order);  // the column order of Writer::add_series
+
+  Location params = root.require_group("parameters");
+  params.write_string("config", h.config_toml);
+  Location prov = params.require_group("provenance");
+  for (const auto& [k, v] : h.provenance) prov.attr(k, v);
+  Location run = params.require_group("run");
+  for (const auto& [k, v] : h.run_numbers) run.attr(k, v);
+  for (const auto& [k, v] : h.run_strings) run.attr(k, v);
+}
+
+void Writer::commit() {
+  const std::string tmp = path_ + ".tmp";
+  std::error_code ec;
+  if (header_) {
+    fs::remove(tmp, ec);
+    Location root = h5::open_file(tmp, h5::Mode::create);
+    create_layout(root);
+  } else {
+    fs::copy_file(path_, tmp, fs::copy_options::overwrite_existing, ec);
+    if (ec) throw Error(path_, "", "cannot copy to " + tmp + " for an atomic commit: " + ec.message());
+  }
+  try {
+    Location root = h5::open_file(tmp, h5::Mode::read_write);
+    if (!series_step_.empty()) {
+      Location obs = root.group("observables");
+      const std::size_t rows = series_step_.size(), cols = series_names_.size();
+      std::vector<double> column(rows);
+      for (std::size_t c = 0; c < cols; ++c) {
+        Location g = obs.group(series_names_[c]);
+        for (std::size_t r = 0; r < rows; ++r) column[r] = series_values_[r * cols + c];
+        g.append("step", series_step_.data(), rows, 1);
+        g.append("time", series_time_.data(), rows, 1);
+        g.append("value", column.data(), rows, 1);
+      }
+    }
+    if (!frames_.empty()) {
+      Location all = root.group(kParticles);
+      Location le = root.group(kLeesEdwards);
+      const hsize_t n = all.shape("id").at(0);
+      for (const Frame& f : frames_) {
+        if (f.size() != n || f.position.size() != 2 * n || f.velocity.size() != 2 * n)
+          throw Error(path_, "particles/all", "frame has the wrong particle count");
+        append_element(all, "position", f.step, f.time, f.position.data(), 2 * n);
+        append_element(all, "velocity", f.step, f.time, f.velocity.data(), 2 * n);
+        append_element(all, "angular_velocity", f.step, f.time, f.angular_velocity.data(), n);
+        const std::int64_t direction = 0, normal = 1;  // flow along x, gradient along y
+        append_element(le, "offset", f.step, f.time, &f.lees_edwards_offset, 1);
+        append_element(le, "direction", f.step, f.time, &direction, 1);
+        append_element(le, "normal", f.step, f.time, &normal, 1);
+        append_element(le, "strain", f.step, f.time, &f.strain, 1);
+        append_element(le, "shear_rate", f.step, f.time, &f.shear_rate, 1);
+      }
+    }
+    if (checkpoint_) {
+      if (root.exists("checkpoint")) H5Ldelete(root.id(), "checkpoint", H5P_DEFAULT);
+      Location c = root.require_group("checkpoint");
+      for (const auto& [k, v] : checkpoint_->real) c.write(k, v, {v.size()});
+      for (const auto& [k, v] : checkpoint_->integer) c.write(k, v, {v.size()});
+      for (const auto& [k, v] : checkpoint_->scalar) c.attr(k, v);
+      for (const auto& [k, v] : checkpoint_->text) c.attr(k, v);
+    }
+    for (const auto& [name, table] : tables_) {
+      if (root.exists(name)) H5Ldelete(root.id(), name.c_str(), H5P_DEFAULT);
+      Location g = root.require_group(name);
+      for (const auto& [col, v] : table.columns) {
+        g.write(col, v, {v.size()});
+        auto u = table.units.find(col);
+        if (u != table.units.end()) open_dataset(g, col).attr("unit", u->second);
+      }
+    }
+    for (const auto& [group, a] : attrs_) {
+      Location g = root.require_group(group);
+      for (const auto& [k, v] : a.first) g.attr(k, v);
+      for (const auto& [k, v] : a.second) g.attr(k, v);
+    }
+    if (H5Fflush(root.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(tmp, "", "cannot flush (disk full?)");
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+  fsync_path(tmp, false);
+  if (std::rename(tmp.c_str(), path_.c_str()) != 0) {
+    std::string why = std::strerror(errno);
+    fs::remove(tmp, ec);
+    throw Error(path_, "", "cannot replace file: " + why);
+  }
+  fs::path parent = fs::path(path_).parent_path();
+  fsync_path(parent.empty() ? "." : parent.string(), true);
+  header_.reset();
+  series_step_.clear();
+  series_time_.clear();
+  series_values_.clear();
+  frames_.clear();
+  checkpoint_.reset();
+  tables_.clear();
+  attrs_.clear();
+}
+
+// ----------------------------------------------------------------------------------------
+
+Reader::Reader(const std::string& path) : path_(path), root_(h5::open_file(path, h5::Mode::read)) {
+  if (!root_.exists("h5md")) throw Error(path_, "/h5md", "not an H5MD file (group missing)");
+  if (!root_.exists(kParticles)) throw Error(path_, std::string("/") + kParticles, "group missing");
+  Location all = root_.group(kParticles);
+  std::vector<hsize_t> shape;
+  particles_.id = all.read_int("id", &shape);
+  if (shape.size() != 1) throw Error(path_, all.child_path("id"), "expected shape [N]");
+  const std::size_t n = particles_.id.size();
+  auto check1 = [&](const char* name) {
+    auto s = all.shape(name);
+    if (s.size() != 1 || s[0] != n)
+      throw Error(path_, all.child_path(name), "expected shape [" + std::to_string(n) + "]");
+  };
+  check1("diameter");
+  check1("mass");
+  check1("species");
+  particles_.diameter = all.read_double("diameter");
+  particles_.mass = all.read_double("mass");
+  particles_.species = all.read_int("species");
+  Location box = all.group("box");
+  auto edges = box.read_double("edges");
+  if (edges.size() != 2 || !(edges[0] > 0) || edges[0] != edges[1])
+    throw Error(path_, box.child_path("edges"), "expected two equal positive box edges");
+  box_length_ = edges[0];
+  auto ps = all.shape("position/value");
+  if (ps.size() != 3 || ps[1] != n || ps[2] != 2)
+    throw Error(path_, all.child_path("position/value"), "expected shape [T, N, 2]");
+  frame_count_ = ps[0];
+  if (all.shape("position/step").at(0) != frame_count_)
+    throw Error(path_, all.child_path("position/step"), "length differs from position/value");
+  auto as = all.shape("angular_velocity/value");
+  if (as.size() != 2 || as[0] != frame_count_ || as[1] != n)
+    throw Error(path_, all.child_path("angular_velocity/value"), "expected shape [T, N]");
+  for (const char* le : {"offset/value", "strain/value", "shear_rate/value"}) {
+    Location g = root_.group(kLeesEdwards);
+    if (g.shape(le).at(0) != frame_count_)
+      throw Error(path_, g.child_path(le), "length differs from the number of frames");
+  }
+}
+
+bool Reader::has_velocity() const {
+  Location all = root_.group(kParticles);
+  if (!all.exists("velocity/value")) return false;
+  auto vs = all.shape("velocity/value");
+  return vs.size() == 3 && vs[0] == frame_count_ && vs[1] == particles_.size() && vs[2] == 2;
+}
+
+Frame Reader::frame(long k) const {
+  long t = static_cast<long>(frame_count_);
+  long idx = k < 0 ? t + k : k;
+  if (frame_count_ == 0) throw Error(path_, "particles/all/position", "file holds no frames");
+  if (idx < 0 || idx >= t)
+    throw Error(path_, "particles/all/position",
+                "frame " + std::to_string(k) + " out of range (file has " + std::to_string(t) + " frames)");
+  const auto i = static_cast<hsize_t>(idx);
+  Location all = root_.group(kParticles);
+  Location le = root_.group(kLeesEdwards);
+  Frame f;
+  auto steps = all.group("position").read_int("step");
+  auto times = all.group("position").read_double("time");
+  f.step = steps.at(i);
+  f.time = times.at(i);
+  f.position = all.read_rows_double("position/value", i, 1);
+  if (!has_velocity()) throw Error(path_, all.child_path("velocity/value"), "file has no velocities");
+  f.velocity = all.read_rows_double("velocity/value", i, 1);
+  f.angular_velocity = all.read_rows_double("angular_velocity/value", i, 1);
+  f.lees_edwards_offset = le.read_rows_double("offset/value", i, 1).at(0);
+  f.strain = le.read_rows_double("strain/value", i, 1).at(0);
+  f.shear_rate = le.read_rows_double("shear_rate/value", i, 1).at(0);
+  return f;
+}
+
+std::string Reader::config_toml() const { return root_.group("parameters").read_string("config"); }
+
+std::map<std::string, std::string> Reader::provenance() const { return string_attrs("parameters/provenance"); }
+
+std::optional<double> Reader::run_number_if(const std::string& key) const {
+  if (!root_.exists("parameters/run")) return std::nullopt;
+  Location run = root_.group("parameters/run");
+  if (!run.has_attr(key) || run.attr_is_string(key)) return std::nullopt;
+  return run.attr_double(key);
+}
+
+double Reader::run_number(const std::string& key) const {
+  return root_.group("parameters/run").attr_double(key);
+}
+
+std::string Reader::run_string(const std::string& key) const {
+  return root_.group("parameters/run").attr_string(key);
+}
+
+std::vector<std::string> Reader::series_names() const {
+  if (!root_.exists("observables")) return {};
+  Location obs = root_.group("observables");
+  if (!obs.has_attr("series_order")) return obs.children();
+  std::vector<std::string> names;
+  std::string order = obs.attr_string("series_order");
+  std::size_t start = 0;
+  while (start < order.size()) {
+    std::size_t end = order.find(',', start);
+    if (end == std::string::npos) end = order.size();
+    names.push_back(order.substr(start, end - start));
+    start = end + 1;
+  }
+  return names;
+}
+
+bool Reader::has_series(const std::string& name) const { return root_.exists("observables/" + name + "/value"); }
+
+Series Reader::series(const std::string& name) const {
+  if (!has_series(name)) throw Error(path_, "/observables/" + name, "series not found");
+  Location g = root_.group("observables/" + name);
+  Series s;
+  s.step = g.read_int("step");
+  s.time = g.read_double("time");
+  s.value = g.read_double("value");
+  if (s.step.size() != s.value.size() || s.time.size() != s.value.size())
+    throw Error(path_, g.path(), "step, time and value differ in length");
+  return s;
+}
+
+bool Reader::has_table(const std::string& name) const { return root_.exists(name); }
+
+Table Reader::table(const std::string& name) const {
+  Location g = root_.group(name);
+  Table t;
+  std::size_t len = 0;
+  bool first = true;
+  for (const auto& col : g.children()) {
+    auto v = g.read_double(col);
+    if (!first && v.size() != len) throw Error(path_, g.child_path(col), "column length differs");
+    len = v.size();
+    first = false;
+    t.columns[col] = std::move(v);
+  }
+  return t;
+}
+
+std::map<std::string, double> Reader::attrs(const std::string& group) const {
+  std::map<std::string, double> out;
+  if (!root_.exists(group)) return out;
+  Location g = root_.group(group);
+  for (const auto& a : g.attr_names())
+    if (!g.attr_is_string(a)) out[a] = g.attr_double(a);
+  return out;
+}
+
+std::map<std::string, std::string> Reader::string_attrs(const std::string& group) const {
+  std::map<std::string, std::string> out;
+  if (!root_.exists(group)) return out;
+  Location g = root_.group(group);
+  for (const auto& a : g.attr_names())
+    if (g.attr_is_string(a)) out[a] = g.attr_string(a);
+  return out;
+}
+
+bool Reader::has_checkpoint() const { return root_.exists("checkpoint"); }
+
+Checkpoint Reader::checkpoint() const {
+  Location c = root_.group("checkpoint");
+  Checkpoint out;
+  for (const auto& name : c.children()) {
+    hid_t d = H5Dopen2(c.id(), name.c_str(), H5P_DEFAULT);
+    h5::Handle dh(d, H5Dclose);
+    h5::Handle t(H5Dget_type(d), H5Tclose);
+    if (H5Tget_class(t.get()) == H5T_INTEGER)
+      out.integer[name] = c.read_int(name);
+    else
+      out.real[name] = c.read_double(name);
+  }
+  for (const auto& a : c.attr_names()) {
+    if (c.attr_is_string(a))
+      out.text[a] = c.attr_string(a);
+    else
+      out.scalar[a] = c.attr_double(a);
+  }
+  return out;
+}
+
+}  // namespace granular::h5md
