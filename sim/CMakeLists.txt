@@ -1,5 +1,5 @@
 # The file-format layer: the only code analysis/ and render/ share with sim/.
-add_library(granular_h5md STATIC io/h5.cpp io/h5md.cpp)
+add_library(granular_h5md STATIC io/h5.cpp io/h5md.cpp io/export.cpp)
 target_include_directories(granular_h5md PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/io ${HDF5_INCLUDE_DIRS})
 target_link_libraries(granular_h5md PUBLIC ${HDF5_C_LIBRARIES})
 

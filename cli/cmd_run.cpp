@@ -1,0 +1,50 @@
+// granular run CONFIG.toml [--set section.key=value ...] [-o OUT.h5] [--threads N] [--quiet]
+#include <omp.h>
+
+#include <fmt/format.h>
+
+#include "commands.hpp"
+#include "sim/config/config.hpp"
+#include "sim/protocol/protocols.hpp"
+#include "sim/protocol/run_driver.hpp"
+
+namespace {
+struct RunArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  std::string output;
+  int threads = 0;
+  bool quiet = false, overwrite = false;
+};
+}  // namespace
+
+void register_run(CLI::App& app) {
+  auto args = std::make_shared<RunArgs>();
+  CLI::App* run = app.add_subcommand("run", "run one simulation from a TOML config");
+  run->add_option("config", args->config, "config file (see `granular config --defaults`)")->required();
+  run->add_option("--set", args->sets, "override a key: section.key=value (repeatable)");
+  run->add_option("-o,--output", args->output, "output H5MD file (default: output.file of the config)");
+  run->add_option("--threads", args->threads,
+                  "OpenMP threads for the force loop (default: all cores for N >= 4000, else 1)");
+  run->add_flag("--quiet", args->quiet, "no progress output");
+  run->add_flag("--overwrite", args->overwrite, "replace an existing output instead of resuming it");
+  run->callback([args] {
+    granular::cli::g_action = [args]() -> int {
+      granular::RunConfig config = granular::load_config(args->config, args->sets);
+      granular::RunOptions o;
+      o.output = args->output;
+      o.threads = args->threads > 0 ? args->threads : (config.system.N >= 4000 ? omp_get_num_procs() : 1);
+      o.quiet = args->quiet;
+      o.overwrite = args->overwrite;
+      o.command_line = granular::cli::g_command_line;
+      granular::install_stop_handlers();
+      granular::RunDriver driver(std::move(config), o);
+      if (!driver.prepare()) {
+        fmt::print("granular: {} already holds the completed run; nothing to do\n",
+                   o.output.empty() ? driver.config().output.file : o.output);
+        return 0;
+      }
+      return granular::run_protocol(driver);
+    };
+  });
+}

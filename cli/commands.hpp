@@ -1,0 +1,18 @@
+// Each subcommand of `granular` lives in its own cmd_<name>.cpp and registers itself here.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+namespace granular::cli {
+// A subcommand's action returns the process exit status.
+using Action = std::function<int()>;
+// Set by a subcommand's callback; main() runs it after parsing.
+extern Action g_action;
+// The full command line, for provenance.
+extern std::string g_command_line;
+}  // namespace granular::cli
+
+void register_run(CLI::App& app);
+void register_config(CLI::App& app);
+void register_export(CLI::App& app);

@@ -1,0 +1,47 @@
+// The pair loop: the contact law of contact_law.hpp over the Verlet list, written once.
+// Forces use lab-frame relative velocities: for the minimum-image separation dy, the lab
+// velocity difference is (u_i - u_j) + shear_rate * dy e_x (MODEL.md section 3).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "sim/contact/contact_law.hpp"
+#include "sim/core/box.hpp"
+#include "sim/core/particles.hpp"
+#include "sim/neighbor/neighbor_list.hpp"
+
+namespace granular {
+
+// Sums over contacts that the observables need (paper Eqs. 1-2 are -virial_xy/V and
+// (virial_xx + virial_yy)/(2V)).
+struct ContactSums {
+  double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0;  // sum r_a f_b
+  double elastic_energy = 0;  // sum k_n delta^2 / 2 + k_t u_t^2 / 2
+  double dissipation_rate = 0;  // power removed by dashpots and sliding (>= 0)
+  std::int64_t contacts = 0;
+};
+
+struct ForceRequest {
+  double shear_rate = 0;   // enters the relative velocity across the sheared images
+  double dt = 0;           // for the tangential displacement update
+  bool update_history = true;
+  bool observe = false;    // fill ContactSums and per-particle contact counts
+};
+
+class PairForces {
+ public:
+  // Clears and recomputes p.fx, p.fy, p.torque; updates u_t in the list's slots.
+  ContactSums compute(Particles& p, NeighborList& list, const LeesEdwardsBox& box,
+                      const ContactParams& law, const ForceRequest& req, int threads);
+  // Per-particle number of contacts (delta >= 0) and the contact pairs of the last observed call.
+  const std::vector<std::int32_t>& contact_count() const { return contact_count_; }
+  const std::vector<std::int32_t>& contact_pairs() const { return contact_pairs_; }
+
+ private:
+  std::vector<std::vector<double>> thread_force_;  // per-thread fx, fy, torque buffers (3N)
+  std::vector<ContactSums> thread_sums_;
+  std::vector<std::vector<std::int32_t>> thread_pairs_;
+  std::vector<std::int32_t> contact_count_, contact_pairs_;
+};
+
+}  // namespace granular

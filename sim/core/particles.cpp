@@ -1,0 +1,25 @@
+#include "sim/core/particles.hpp"
+
+namespace granular {
+
+void Particles::resize(std::size_t n) {
+  for (auto* v : {&x, &y, &ux, &uy, &omega, &fx, &fy, &torque, &radius, &inv_inertia, &disp_x, &disp_y})
+    v->assign(n, 0.0);
+  species.assign(n, 0);
+  id.assign(n, 0);
+}
+
+void Particles::permute(const std::vector<std::int32_t>& order) {
+  std::vector<double> tmp(order.size());
+  for (auto* v : {&x, &y, &ux, &uy, &omega, &fx, &fy, &torque, &radius, &inv_inertia, &disp_x, &disp_y}) {
+    for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = (*v)[static_cast<std::size_t>(order[k])];
+    v->swap(tmp);
+  }
+  std::vector<std::int32_t> itmp(order.size());
+  for (auto* v : {&species, &id}) {
+    for (std::size_t k = 0; k < order.size(); ++k) itmp[k] = (*v)[static_cast<std::size_t>(order[k])];
+    v->swap(itmp);
+  }
+}
+
+}  // namespace granular

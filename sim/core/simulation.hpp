@@ -1,0 +1,68 @@
+// The simulator state (particles, Lees-Edwards box, neighbour list with contact history,
+// time, strain) and the one SLLOD step that every shear protocol is built from.
+#pragma once
+#include <cstdint>
+
+#include "sim/contact/contact_law.hpp"
+#include "sim/contact/pair_forces.hpp"
+#include "sim/core/box.hpp"
+#include "sim/core/particles.hpp"
+#include "sim/neighbor/neighbor_list.hpp"
+
+namespace granular {
+
+struct SimulationParams {
+  ContactParams contact;
+  double dt = 0.05;
+  double skin = 0.2;
+  int threads = 1;
+};
+
+class Simulation {
+ public:
+  // Wraps positions and builds the neighbour list (which sorts the particles), unless
+  // build_list is false (restoring an exact checkpoint whose list is restored after).
+  Simulation(Particles particles, LeesEdwardsBox box, SimulationParams params, bool build_list = true);
+
+  // One velocity-Verlet SLLOD step at the given shear rate. With observe = true the contact
+  // sums of this step's force evaluation are kept for observables().
+  void sllod_step(double shear_rate, bool observe);
+  // Recomputes forces at the current positions without touching the contact history
+  // (used after a restart or an affine strain step).
+  void refresh_forces(double shear_rate, bool observe);
+  // Forces a neighbour-list build (sorts particles); done at every checkpoint.
+  void rebuild();
+  // Affine strain step x += d_gamma y and offset += d_gamma L (quasi-static shear).
+  void affine_strain(double d_gamma);
+
+  Particles& particles() { return p_; }
+  const Particles& particles() const { return p_; }
+  LeesEdwardsBox& box() { return box_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  NeighborList& neighbors() { return list_; }
+  const NeighborList& neighbors() const { return list_; }
+  PairForces& pair_forces() { return forces_; }
+  const PairForces& pair_forces() const { return forces_; }
+  const ContactSums& last_sums() const { return sums_; }
+  const SimulationParams& params() const { return params_; }
+  SimulationParams& params() { return params_; }
+
+  std::int64_t step = 0;
+  double time = 0.0;
+  double strain = 0.0;
+  double shear_rate = 0.0;  // the rate of the last step (part of the state for SC)
+
+  // Checks the state for NaN or overlaps beyond a diameter; throws naming step and particle.
+  void check_stability() const;
+
+ private:
+  void maybe_rebuild();
+  Particles p_;
+  LeesEdwardsBox box_;
+  SimulationParams params_;
+  NeighborList list_;
+  PairForces forces_;
+  ContactSums sums_;
+};
+
+}  // namespace granular

@@ -1,0 +1,29 @@
+// FIRE energy minimisation (Bitzek, Koskinen, Gaehler, Moseler & Gumbsch, PRL 97, 170201
+// (2006)) of the contact forces at zero shear rate: dr/dt = v, m dv/dt = F, with the
+// velocity mixed towards the force and reset on uphill motion. Used to remove the overlaps of
+// a random initial state and offered as the QS relaxation `relax = "fire"`.
+#pragma once
+#include <cstdint>
+
+#include "sim/core/simulation.hpp"
+
+namespace granular {
+
+struct FireOptions {
+  double force_tolerance = 1e-8;   // stop when max_i |F_i| falls below this
+  double kinetic_tolerance = -1.0; // or (if >= 0) when kinetic energy per particle falls below this
+  std::int64_t max_iterations = 100000;
+  double dt_max_factor = 10.0;     // dt_max = factor * integrator dt
+  bool update_history = true;      // integrate the tangential displacement while relaxing
+};
+
+struct FireResult {
+  std::int64_t iterations = 0;
+  double max_force = 0;
+  double kinetic_energy_per_particle = 0;
+  bool converged = false;
+};
+
+FireResult fire_minimize(Simulation& sim, const FireOptions& options);
+
+}  // namespace granular

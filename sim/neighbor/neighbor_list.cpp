@@ -1,0 +1,219 @@
+#include "sim/neighbor/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace granular {
+
+// Skin criterion under shear. Between builds the separation of a pair changes by
+//   r_ij(t) - r_ij(0) = D_i - D_j + e_x * integral(shear_rate * dy_ij dt),
+// with D the peculiar (non-affine) displacement. A pair outside the list had
+// |r_ij| > sigma_ij + skin; it can only reach contact through |dy_ij| <= sigma_max + 2 skin
+// while the affine part moves it by at most |delta strain| (sigma_max + 2 skin). So the list
+// stays valid while 2 max|D| + |delta strain| (sigma_max + 2 skin) < skin.
+bool NeighborList::needs_rebuild(const Particles& p, double strain) const {
+  if (start_.size() != p.size() + 1) return true;
+  double max2 = 0.0;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i)
+    max2 = std::max(max2, p.disp_x[i] * p.disp_x[i] + p.disp_y[i] * p.disp_y[i]);
+  const double affine = std::fabs(strain - strain_at_build_) * (max_diameter_ + 2.0 * skin_);
+  return 2.0 * std::sqrt(max2) + affine >= skin_;
+}
+
+void NeighborList::save_history(const Particles& p) {
+  const std::size_t n = p.size();
+  old_start_.assign(n + 1, 0);
+  if (start_.size() != n + 1) {  // no list yet: keep whatever import_history seeded
+    if (old_partner_id_.empty()) old_start_.assign(n + 1, 0);
+    return;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = start_[i]; k < start_[i + 1]; ++k)
+      if (tangential_displacement_[static_cast<std::size_t>(k)] != 0.0) ++old_start_[static_cast<std::size_t>(p.id[i]) + 1];
+  std::partial_sum(old_start_.begin(), old_start_.end(), old_start_.begin());
+  old_partner_id_.assign(static_cast<std::size_t>(old_start_[n]), 0);
+  old_ut_.assign(static_cast<std::size_t>(old_start_[n]), 0.0);
+  std::vector<std::int32_t> fill(old_start_.begin(), old_start_.end() - 1);
+  for (std::size_t i = 0; i < n; ++i)
+    for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+      const double ut = tangential_displacement_[static_cast<std::size_t>(k)];
+      if (ut == 0.0) continue;
+      const auto slot = static_cast<std::size_t>(fill[static_cast<std::size_t>(p.id[i])]++);
+      old_partner_id_[slot] = p.id[static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)])];
+      old_ut_[slot] = ut;
+    }
+}
+
+NeighborList::Saved NeighborList::save() const {
+  Saved s;
+  s.start.assign(start_.begin(), start_.end());
+  s.partner.assign(partner_.begin(), partner_.end());
+  s.ut = tangential_displacement_;
+  s.strain_at_build = strain_at_build_;
+  s.builds = builds_;
+  return s;
+}
+
+void NeighborList::restore(const Saved& s) {
+  start_.assign(s.start.begin(), s.start.end());
+  partner_.assign(s.partner.begin(), s.partner.end());
+  tangential_displacement_ = s.ut;
+  strain_at_build_ = s.strain_at_build;
+  builds_ = s.builds;
+  old_partner_id_.clear();
+  old_ut_.clear();
+}
+
+void NeighborList::import_history(const std::vector<std::int64_t>& ids, const std::vector<double>& ut,
+                                  std::size_t n_particles) {
+  old_start_.assign(n_particles + 1, 0);
+  for (std::size_t c = 0; c < ut.size(); ++c) ++old_start_[static_cast<std::size_t>(ids[2 * c]) + 1];
+  std::partial_sum(old_start_.begin(), old_start_.end(), old_start_.begin());
+  old_partner_id_.assign(ut.size(), 0);
+  old_ut_.assign(ut.size(), 0.0);
+  std::vector<std::int32_t> fill(old_start_.begin(), old_start_.end() - 1);
+  for (std::size_t c = 0; c < ut.size(); ++c) {
+    const auto slot = static_cast<std::size_t>(fill[static_cast<std::size_t>(ids[2 * c])]++);
+    old_partner_id_[slot] = static_cast<std::int32_t>(ids[2 * c + 1]);
+    old_ut_[slot] = ut[c];
+  }
+  start_.clear();  // force a build, which consumes the imported history
+  partner_.clear();
+  tangential_displacement_.clear();
+}
+
+void NeighborList::export_history(const Particles& p, std::vector<std::int64_t>& ids,
+                                  std::vector<double>& ut) const {
+  struct Entry { std::int64_t a, b; double u; };
+  std::vector<Entry> e;
+  const std::size_t n = p.size();
+  if (start_.size() == n + 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+        const double u = tangential_displacement_[static_cast<std::size_t>(k)];
+        if (u == 0.0) continue;
+        std::int64_t a = p.id[i], b = p.id[static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)])];
+        if (a > b) std::swap(a, b);
+        e.push_back({a, b, u});
+      }
+  } else {  // not built yet: export what was imported
+    for (std::size_t a = 0; a + 1 < old_start_.size(); ++a)
+      for (auto k = old_start_[a]; k < old_start_[a + 1]; ++k) {
+        std::int64_t x = static_cast<std::int64_t>(a), y = old_partner_id_[static_cast<std::size_t>(k)];
+        if (x > y) std::swap(x, y);
+        e.push_back({x, y, old_ut_[static_cast<std::size_t>(k)]});
+      }
+  }
+  std::sort(e.begin(), e.end(), [](const Entry& l, const Entry& r) { return l.a != r.a ? l.a < r.a : l.b < r.b; });
+  ids.clear();
+  ut.clear();
+  for (const auto& x : e) {
+    ids.push_back(x.a);
+    ids.push_back(x.b);
+    ut.push_back(x.u);
+  }
+}
+
+void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain) {
+  const std::size_t n = p.size();
+  save_history(p);
+  const double L = box.length;
+  const double reach = max_diameter_ + skin_;
+  const int nc = static_cast<int>(std::floor(L / reach));
+  const bool use_cells = nc >= 4;
+  const int ncell = use_cells ? nc : 1;
+  const double w = L / ncell;
+
+  // Counting sort by cell, ties broken by id: the order depends only on positions and ids.
+  index_of_id_.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) index_of_id_[static_cast<std::size_t>(p.id[i])] = static_cast<std::int32_t>(i);
+  cell_of_.assign(n, 0);
+  cell_start_.assign(static_cast<std::size_t>(ncell * ncell) + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    int cx = std::min(ncell - 1, static_cast<int>(p.x[i] / w));
+    int cy = std::min(ncell - 1, static_cast<int>(p.y[i] / w));
+    cell_of_[i] = cy * ncell + cx;
+    ++cell_start_[static_cast<std::size_t>(cell_of_[i]) + 1];
+  }
+  std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+  order_.assign(n, 0);
+  {
+    std::vector<std::int32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t idv = 0; idv < n; ++idv) {
+      const auto i = static_cast<std::size_t>(index_of_id_[idv]);
+      order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of_[i])]++)] = static_cast<std::int32_t>(i);
+    }
+  }
+  p.permute(order_);
+  // After the permutation particles of cell c occupy [cell_start_[c], cell_start_[c+1]).
+
+  start_.assign(n + 1, 0);
+  partner_.clear();
+  auto consider = [&](std::size_t i, std::size_t j) {
+    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+    box.minimum_image(dx, dy);
+    const double rc = p.radius[i] + p.radius[j] + skin_;
+    if (dx * dx + dy * dy < rc * rc) partner_.push_back(static_cast<std::int32_t>(j));
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use_cells) {
+      for (std::size_t j = i + 1; j < n; ++j) consider(i, j);
+    } else {
+      const int cx = std::min(ncell - 1, static_cast<int>(p.x[i] / w));
+      const int cy = std::min(ncell - 1, static_cast<int>(p.y[i] / w));
+      // Cells are visited in a fixed order; within a cell particles are in memory order.
+      const std::size_t first = partner_.size();
+      for (int dyc = -1; dyc <= 1; ++dyc) {
+        int row = cy + dyc;
+        int c0 = cx - 1, count = 3;
+        if (row == ncell) {  // image above: shifted by +offset
+          row = 0;
+          c0 = static_cast<int>(std::floor(((cx - 1) * w - box.offset) / w));
+          count = 4;
+        } else if (row == -1) {  // image below: shifted by -offset
+          row = ncell - 1;
+          c0 = static_cast<int>(std::floor(((cx - 1) * w + box.offset) / w));
+          count = 4;
+        }
+        for (int c = c0; c < c0 + count; ++c) {
+          const int col = ((c % ncell) + ncell) % ncell;
+          const auto cell = static_cast<std::size_t>(row * ncell + col);
+          for (auto j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j)
+            if (static_cast<std::size_t>(j) > i) consider(i, static_cast<std::size_t>(j));
+        }
+      }
+      // Canonical order of a particle's partners: by memory index.
+      std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(first), partner_.end());
+    }
+    start_[i + 1] = static_cast<std::int32_t>(partner_.size());
+  }
+
+  // Carry the tangential displacement over by partner id (either owner of the old pair).
+  tangential_displacement_.assign(partner_.size(), 0.0);
+  if (!old_partner_id_.empty()) {
+    auto find = [&](std::int32_t a, std::int32_t b, double& out) {
+      for (auto k = old_start_[static_cast<std::size_t>(a)]; k < old_start_[static_cast<std::size_t>(a) + 1]; ++k)
+        if (old_partner_id_[static_cast<std::size_t>(k)] == b) {
+          out = old_ut_[static_cast<std::size_t>(k)];
+          return true;
+        }
+      return false;
+    };
+    for (std::size_t i = 0; i < n; ++i)
+      for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+        const std::int32_t a = p.id[i], b = p.id[static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)])];
+        double u = 0.0;
+        if (find(a, b, u) || find(b, a, u)) tangential_displacement_[static_cast<std::size_t>(k)] = u;
+      }
+  }
+  old_partner_id_.clear();
+  old_ut_.clear();
+  std::fill(p.disp_x.begin(), p.disp_x.end(), 0.0);
+  std::fill(p.disp_y.begin(), p.disp_y.end(), 0.0);
+  strain_at_build_ = strain;
+  ++builds_;
+}
+
+}  // namespace granular

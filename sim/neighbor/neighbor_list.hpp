@@ -1,0 +1,66 @@
+// Half Verlet list with a skin, built from a cell list that knows the Lees-Edwards offset.
+// Each slot (i, j), i < j in memory order, carries the contact's tangential displacement
+// u_t; on a rebuild the history is carried over by matching partner ids.
+//
+// Every build also sorts particles by cell (ties by id), so the memory order, the list and
+// hence the force summation order are a pure function of positions and ids: a run restarted
+// from a checkpoint (where a build is forced) continues bit for bit.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "sim/core/box.hpp"
+#include "sim/core/particles.hpp"
+
+namespace granular {
+
+class NeighborList {
+ public:
+  NeighborList() = default;
+  NeighborList(double skin, double max_diameter) : skin_(skin), max_diameter_(max_diameter) {}
+
+  // Sorts the particles by cell, rebuilds the list and carries the contact history over.
+  void build(Particles& p, const LeesEdwardsBox& box, double strain);
+  // Verlet criterion extended to shear (see .cpp): true when a pair may have entered contact.
+  bool needs_rebuild(const Particles& p, double strain) const;
+
+  std::size_t pair_count() const { return partner_.size(); }
+  const std::vector<std::int32_t>& start() const { return start_; }
+  const std::vector<std::int32_t>& partner() const { return partner_; }
+  std::vector<double>& tangential_displacement() { return tangential_displacement_; }
+  const std::vector<double>& tangential_displacement() const { return tangential_displacement_; }
+  std::int64_t builds() const { return builds_; }
+  double skin() const { return skin_; }
+
+  // Live contact history as (id_i, id_j, u_t) triples with id_i < id_j, sorted: for files.
+  void export_history(const Particles& p, std::vector<std::int64_t>& ids,
+                      std::vector<double>& ut) const;
+  // The whole list for an exact restart: CSR offsets and partners (memory order), u_t per
+  // slot, and the strain at the last build.
+  struct Saved {
+    std::vector<std::int64_t> start, partner;
+    std::vector<double> ut;
+    double strain_at_build = 0;
+    std::int64_t builds = 0;
+  };
+  Saved save() const;
+  void restore(const Saved& s);
+  // Seeds the history carried into the next build (start from another file's contacts).
+  void import_history(const std::vector<std::int64_t>& ids, const std::vector<double>& ut,
+                      std::size_t n_particles);
+
+ private:
+  void save_history(const Particles& p);
+  double skin_ = 0.2, max_diameter_ = 1.0;
+  double strain_at_build_ = 0.0;
+  std::int64_t builds_ = 0;
+  std::vector<std::int32_t> start_, partner_;
+  std::vector<double> tangential_displacement_;
+  // History carried across a build, as CSR keyed by owner id.
+  std::vector<std::int32_t> old_start_, old_partner_id_;
+  std::vector<double> old_ut_;
+  // Scratch kept between builds (no allocation in steady state).
+  std::vector<std::int32_t> cell_of_, cell_start_, order_, index_of_id_;
+};
+
+}  // namespace granular

@@ -1,0 +1,217 @@
+#include "sim/protocol/run_driver.hpp"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+#include <fmt/format.h>
+#include <stdexcept>
+
+#include "sim/core/provenance.hpp"
+#include "sim/observe/block_average.hpp"
+#include "sim/output/state_io.hpp"
+
+namespace granular {
+namespace {
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+}  // namespace
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+bool stop_requested() { return g_stop.load(); }
+
+RunDriver::RunDriver(RunConfig config, RunOptions options)
+    : config_(std::move(config)), options_(std::move(options)) {
+  if (options_.output.empty()) options_.output = config_.output.file;
+  tty_ = !options_.quiet && isatty(STDERR_FILENO);
+}
+
+std::size_t RunDriver::column(const std::string& name) const {
+  const auto& specs = series_specs();
+  for (std::size_t c = 0; c < specs.size(); ++c)
+    if (specs[c].name == name) return c;
+  throw std::logic_error("no series column " + name);
+}
+
+bool RunDriver::prepare() {
+  namespace fs = std::filesystem;
+  const std::string& out = options_.output;
+  const fs::path parent = fs::path(out).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw std::runtime_error(out + ": output directory " + parent.string() + " does not exist");
+  if (fs::exists(out) && !options_.overwrite) {
+    std::unique_ptr<h5md::Reader> r;
+    try {
+      r = std::make_unique<h5md::Reader>(out);
+    } catch (const std::exception& e) {
+      throw std::runtime_error(std::string(e.what()) + " (the output exists but is not a resumable run: "
+                               "remove it or pass --overwrite)");
+    }
+    // A file is resumable only if it was written with the same config.
+    RunConfig stored = parse_config(r->config_toml(), out + ":/parameters/config");
+    if (stored.resolved_toml != config_.resolved_toml)
+      throw std::runtime_error(out + ": exists and was written with a different config "
+                               "(use another -o, or --overwrite to replace it)");
+    auto summary = r->attrs("summary");
+    if (summary.count("completed") && summary.at("completed") == 1.0) return false;
+    if (!r->has_checkpoint()) throw std::runtime_error(out + ": /checkpoint missing, cannot resume (use --overwrite)");
+    sim_ = std::make_unique<Simulation>(restore_checkpoint(r->checkpoint(), config_, r->box_length(), protocol_state));
+    sim_->params().threads = options_.threads;
+    // Rows already committed are part of the summary.
+    std::vector<h5md::Series> cols;
+    for (const auto& spec : series_specs()) cols.push_back(r->series(spec.name));
+    const std::size_t nrows = cols.empty() ? 0 : cols[0].value.size();
+    for (std::size_t k = 0; k < nrows; ++k) {
+      Row row{cols[0].step[k], cols[0].time[k], {}};
+      for (const auto& c : cols) row.values.push_back(c.value.at(k));
+      rows_.push_back(std::move(row));
+    }
+    last_frame_step_ = r->frame_count() ? r->frame(-1).step : -1;
+    r.reset();
+    writer_ = std::make_unique<h5md::Writer>(out);
+    resumed_ = true;
+    if (!options_.quiet)
+      fmt::print(stderr, "granular: resuming {} from step {} (strain {:.4g})\n", out, sim_->step, sim_->strain);
+  } else {
+    if (config_.system.initial == "random") {
+      std::int64_t iters = 0;
+      sim_ = std::make_unique<Simulation>(simulation_from_seed(config_, &iters));
+      if (!options_.quiet) fmt::print(stderr, "granular: random state relaxed in {} FIRE iterations\n", iters);
+    } else {
+      sim_ = std::make_unique<Simulation>(simulation_from_file(config_.system.initial, config_));
+    }
+    sim_->params().threads = options_.threads;
+    sim_->refresh_forces(sim_->shear_rate, true);
+    writer_ = std::make_unique<h5md::Writer>(out, make_header(config_, *sim_, provenance(options_.command_line, options_.threads)));
+    record(measure(*sim_));
+    commit_checkpoint(true);
+  }
+  start_step_ = sim_->step;
+  start_time_ = last_progress_ = std::chrono::steady_clock::now();
+  return true;
+}
+
+void RunDriver::record(const Observables& o) {
+  Row row{sim_->step, sim_->time, series_row(o, *sim_)};
+  writer_->add_series(row.step, row.time, row.values);
+  rows_.push_back(std::move(row));
+}
+
+void RunDriver::commit_checkpoint(bool with_frame) {
+  if (with_frame && last_frame_step_ != sim_->step) {
+    writer_->add_frame(make_frame(*sim_));
+    last_frame_step_ = sim_->step;
+  }
+  writer_->set_checkpoint(make_checkpoint(*sim_, protocol_state));
+  writer_->commit();
+}
+
+void RunDriver::snapshot_now() { commit_checkpoint(true); }
+
+bool RunDriver::end_of_step() {
+  const std::int64_t step = sim_->step;
+  const auto& o = config_.output;
+  const bool snap = o.snapshot_interval > 0 && step % o.snapshot_interval == 0;
+  if (snap || step % o.checkpoint_interval == 0) commit_checkpoint(snap);
+  if (stop_requested()) {
+    commit_checkpoint(false);
+    if (!options_.quiet)
+      fmt::print(stderr, "\ngranular: stopped by signal at step {}; checkpoint written to {} (run again to resume)\n",
+                 step, options_.output);
+    return true;
+  }
+  if (tty_ && (step & 63) == 0) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_progress_ > std::chrono::milliseconds(500)) {
+      last_progress_ = now;
+      const double elapsed = std::chrono::duration<double>(now - start_time_).count();
+      const double f = progress_fraction_;
+      const double eta = f > 1e-9 ? elapsed * (1.0 - f) / f : 0.0;
+      fmt::print(stderr, "\r{} {:5.1f}%  step {}  strain {:.4g}  {:.3g} particle-steps/s  ETA {:.0f} s   ",
+                 progress_label_, 100.0 * f, step, sim_->strain, particle_steps_per_second(), eta);
+    }
+  }
+  return false;
+}
+
+void RunDriver::set_progress(double done_fraction, const std::string& label) {
+  progress_fraction_ = done_fraction;
+  progress_label_ = label;
+}
+
+double RunDriver::particle_steps_per_second() const {
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time_).count();
+  return elapsed > 0 ? double(sim_->step - start_step_) * double(sim_->particles().size()) / elapsed : 0.0;
+}
+
+SummaryStats RunDriver::summarize(double from_strain, std::int64_t from_step) const {
+  SummaryStats s;
+  const std::size_t cs = column("shear_stress"), cp = column("pressure"), cz = column("coordination_number"),
+                    ct = column("temperature"), cg = column("strain");
+  std::vector<double> S, P, Z, T;
+  bool first = true;
+  for (const auto& r : rows_) {
+    if (r.values[cg] < from_strain || r.step < from_step) continue;
+    if (first) s.window_strain_begin = r.values[cg];
+    first = false;
+    s.window_strain_end = r.values[cg];
+    S.push_back(r.values[cs]);
+    P.push_back(r.values[cp]);
+    Z.push_back(r.values[cz]);
+    T.push_back(r.values[ct]);
+  }
+  auto bs = block_average(S), bp = block_average(P), bz = block_average(Z), bt = block_average(T);
+  s.S_mean = bs.mean;
+  s.S_err = bs.stderr_;
+  s.P_mean = bp.mean;
+  s.P_err = bp.stderr_;
+  s.Z_mean = bz.mean;
+  s.Z_err = bz.stderr_;
+  s.T_mean = bt.mean;
+  s.T_err = bt.stderr_;
+  s.block_size = bs.block_size;
+  s.rows = S.size();
+  return s;
+}
+
+void RunDriver::finish(const SummaryStats& s, const std::map<std::string, double>& extra) {
+  std::map<std::string, double> a = {{"S_mean", s.S_mean},
+                                     {"S_err", s.S_err},
+                                     {"P_mean", s.P_mean},
+                                     {"P_err", s.P_err},
+                                     {"Z_mean", s.Z_mean},
+                                     {"Z_err", s.Z_err},
+                                     {"T_mean", s.T_mean},
+                                     {"T_err", s.T_err},
+                                     {"window_strain_begin", s.window_strain_begin},
+                                     {"window_strain_end", s.window_strain_end},
+                                     {"block_size", double(s.block_size)},
+                                     {"rows", double(s.rows)},
+                                     {"steps", double(sim_->step)},
+                                     {"particle_steps_per_second", particle_steps_per_second()},
+                                     {"completed", 1.0}};
+  for (const auto& [k, v] : extra) a[k] = v;
+  writer_->set_attrs("summary", a);
+  commit_checkpoint(true);
+  if (tty_) fmt::print(stderr, "\n");
+}
+
+void RunDriver::print_summary(const SummaryStats& s) const {
+  fmt::print("granular: {} done: N = {}, phi = {}, mu = {}, steps = {}\n", options_.output,
+             config_.system.N, config_.system.phi, config_.contact.mu, sim_->step);
+  fmt::print("  window strain [{:.4g}, {:.4g}], {} rows, block size {}\n", s.window_strain_begin,
+             s.window_strain_end, s.rows, s.block_size);
+  fmt::print("  S = {:.6g} +- {:.2g}\n  P = {:.6g} +- {:.2g}\n  Z = {:.6g} +- {:.2g}\n  T = {:.6g} +- {:.2g}\n",
+             s.S_mean, s.S_err, s.P_mean, s.P_err, s.Z_mean, s.Z_err, s.T_mean, s.T_err);
+  fmt::print("  speed: {:.4g} particle-steps/s\n", particle_steps_per_second());
+}
+
+}  // namespace granular
