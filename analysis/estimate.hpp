@@ -1,0 +1,44 @@
+// Plain result types shared by every fit: a number with its errors, the goodness of a fit,
+// and the reason a quantity could not be determined.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace granular::analysis {
+
+// A fitted or averaged number. `error` is the standard error from ceres::Covariance (or from
+// block averaging / error propagation); `bootstrap_error` the spread of the bootstrap
+// replicates when one was run. (Not named `stderr`: that is a macro of <cstdio>.)
+struct Estimate {
+  Estimate() = default;
+  Estimate(double v, double e) : value(v), error(e) {}
+  // A value held fixed by choice (an exponent, a normalisation, a tie), not fitted.
+  static Estimate held(double v) {
+    Estimate e(v, 0.0);
+    e.fixed = true;
+    return e;
+  }
+  double value = 0;
+  double error = 0;
+  std::optional<double> bootstrap_error;
+  bool fixed = false;      // held at a chosen value (fixed exponent, tied phi_S(0)), not fitted
+  bool at_bound = false;   // the optimum sits on a bound: the error is not trustworthy
+};
+
+// chi^2 = sum of squared normalised residuals (without robust loss) and its degrees of freedom.
+struct FitQuality {
+  double chi2 = 0;
+  int ndf = 0;
+  double reduced_chi2() const { return ndf > 0 ? chi2 / ndf : 0.0; }
+};
+
+// A quantity the data cannot determine: absent from the results, with the reason why.
+struct NotFitted {
+  std::string quantity;          // e.g. "phi_C", "A", "lambda"
+  std::optional<double> mu;      // the friction coefficient it belongs to, if any
+  std::string reason;
+};
+using NotFittedList = std::vector<NotFitted>;
+
+}  // namespace granular::analysis

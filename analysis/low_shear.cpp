@@ -1,0 +1,70 @@
+#include "analysis/low_shear.hpp"
+
+#include <cmath>
+#include <map>
+#include <utility>
+
+namespace granular::analysis {
+namespace {
+
+Estimate mean_over(const std::vector<Estimate>& v) {
+  const double n = double(v.size());
+  double m = 0;
+  for (const auto& e : v) m += e.value;
+  m /= n;
+  if (v.size() < 2) return {m, v.front().error};
+  double ss = 0;
+  for (const auto& e : v) ss += (e.value - m) * (e.value - m);
+  return {m, std::sqrt(ss / (n - 1) / n)};
+}
+
+}  // namespace
+
+std::vector<LowShearLimit> low_shear_limits(const std::vector<StatePoint>& points, const std::vector<QsSample>& qs) {
+  std::map<std::pair<double, double>, LowShearLimit> byKey;
+  std::map<std::pair<double, double>, std::vector<const StatePoint*>> sc;
+  for (const auto& p : points) {
+    auto& L = byKey[{p.mu, p.phi}];
+    L.mu = p.mu, L.phi = p.phi;
+    if (p.method == Method::sllod) {
+      if (!L.SL || p.rate < L.SL->rate) L.SL = MethodLimit{p.S, p.P, p.rate, 0};
+      L.SL->runs += 1;
+    } else if (p.method == Method::stress) {
+      sc[{p.mu, p.phi}].push_back(&p);
+    }
+  }
+  for (const auto& [key, list] : sc) {
+    std::vector<Estimate> S, P;
+    double rate = 0;
+    for (const auto* p : list) S.push_back(p->S), P.push_back(p->P), rate += p->rate / double(list.size());
+    byKey[key].SC = MethodLimit{mean_over(S), mean_over(P), rate, int(list.size())};
+  }
+  std::map<std::pair<double, double>, std::vector<const QsSample*>> qsBy;
+  for (const auto& s : qs) qsBy[{s.mu, s.phi}].push_back(&s);
+  for (const auto& [key, list] : qsBy) {
+    std::vector<Estimate> S, P;
+    for (const auto* s : list) S.push_back(s->S), P.push_back(s->P);
+    auto& L = byKey[key];
+    L.mu = key.first, L.phi = key.second;
+    L.QS = MethodLimit{mean_over(S), mean_over(P), 0.0, int(list.size())};
+  }
+  std::vector<LowShearLimit> out;
+  for (auto& [k, L] : byKey)
+    if (L.SL || L.QS || L.SC) out.push_back(L);
+  return out;
+}
+
+std::vector<MacroscopicFriction> macroscopic_friction(const std::vector<FlowCurve>& curves) {
+  std::vector<MacroscopicFriction> out;
+  for (const auto& c : curves) {
+    if (c.points.empty()) continue;
+    const auto& p = c.points.front();
+    if (!(p.P.value > 0)) continue;
+    const double r = p.S.value / p.P.value;
+    const double rel = std::hypot(p.S.value != 0 ? p.S.error / p.S.value : 0.0, p.P.error / p.P.value);
+    out.push_back({c.mu, c.phi, p.rate, c.branch, {r, std::abs(r) * rel}});
+  }
+  return out;
+}
+
+}  // namespace granular::analysis

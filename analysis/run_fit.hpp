@@ -1,0 +1,66 @@
+// `granular fit`: a run set in, every fit of the toolkit out, as fit.json and report.md.
+// analyze() is pure (data in, results out); run_fit() adds the file reading and writing.
+#pragma once
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "analysis/flow_curves.hpp"
+#include "analysis/hysteresis.hpp"
+#include "analysis/jammed_fraction.hpp"
+#include "analysis/liquid_collapse.hpp"
+#include "analysis/low_shear.hpp"
+#include "analysis/run_set.hpp"
+#include "analysis/solid_collapse.hpp"
+
+namespace granular::analysis {
+
+struct AnalysisOptions {
+  double s_threshold = 1e-7;      // S_th of the jammed fraction (k_n / sigma_0)
+  double alpha_threshold = 0.1;   // alpha_th of the hysteretic region
+  bool tie_phi_S0 = false;        // hold phi_S(0) = phi_C(0), as the paper does
+  double liquid_max_rate = std::numeric_limits<double>::infinity();
+  int min_points_per_mu = 3;
+  FitOptions fit;                 // loss, bootstrap replicates, seed
+  ReadOptions read;
+  // Figure files the report embeds when they exist in the report directory (the plotting
+  // issue writes them; the report only links them).
+  std::vector<std::string> figures = {"flow_curves.png", "jammed_fraction.png", "phase_diagram.png",
+                                      "solid_collapse.png", "coordination.png", "liquid_collapse.png",
+                                      "low_shear_limits.png", "macroscopic_friction.png"};
+};
+
+// The paper's per-mu numbers, from the free-exponent fits (absent: see not_fitted).
+struct PerMuRow {
+  double mu = 0;
+  std::optional<Estimate> phi_C, phi_S, phi_L, A, B, B_P, Z_c;
+};
+
+struct FitReport {
+  std::vector<std::string> files;
+  std::vector<std::pair<std::string, std::string>> skipped;
+  AnalysisOptions options;
+  std::vector<FlowCurve> flow_curves;
+  std::vector<HysteresisArea> hysteresis;
+  std::vector<JammedFractionFit> jammed;
+  std::optional<Estimate> phi_C0;  // used for the tie, when requested and available
+  SolidCollapseFit solid, solid_fixed;     // free exponents; beta = 1, zeta = 1/2
+  LiquidCollapseFit liquid, liquid_fixed;  // free lambda; lambda = 4
+  std::vector<LowShearLimit> low_shear;
+  std::vector<MacroscopicFriction> friction;
+  std::vector<PerMuRow> per_mu;
+  NotFittedList not_fitted;        // every absent quantity, with its reason
+};
+
+FitReport analyze(const RunSet& runs, const AnalysisOptions& options);
+
+nlohmann::json to_json(const FitReport& report);
+// `figures_present`: the figure files found beside the report, embedded in order.
+std::string to_markdown(const FitReport& report, const std::vector<std::string>& figures_present);
+
+// Reads RUNS (files or directories), analyses them and writes REPORT_DIR/fit.json and
+// REPORT_DIR/report.md. Throws std::runtime_error when no file could be read.
+FitReport run_fit(const std::vector<std::string>& paths, const std::string& report_dir, const AnalysisOptions& options);
+
+}  // namespace granular::analysis
