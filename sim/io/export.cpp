@@ -47,12 +47,14 @@ void export_frame(const std::string& h5_path, long k, ExportFormat format, const
   } else {
     out << n << "\n";
     out << "Lattice=\"" << L << " 0 0 " << tilt << " " << L << " 0 0 0 1\" "
-        << "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:omega:R:1:id:I:1 "
+        << "Properties=species:S:1:pos:R:3:velo:R:3:diameter:R:1:omega:R:1:id:I:1:type:I:1 "
         << "Time=" << f.time << " strain=" << f.strain << " shear_rate=" << f.shear_rate << " pbc=\"T T F\"\n";
+    // Species k is written as element k+1 (H, He, Li, Be) so that ASE accepts it; `type` is k.
+    static const char* kElement[] = {"H", "He", "Li", "Be"};
     for (std::size_t i = 0; i < n; ++i)
-      out << "S" << sp.species[i] << " " << f.position[2 * i] << " " << f.position[2 * i + 1] << " 0 "
+      out << kElement[sp.species[i] & 3] << " " << f.position[2 * i] << " " << f.position[2 * i + 1] << " 0 "
           << f.velocity[2 * i] << " " << f.velocity[2 * i + 1] << " 0 " << sp.diameter[i] << " "
-          << f.angular_velocity[i] << " " << sp.id[i] << "\n";
+          << f.angular_velocity[i] << " " << sp.id[i] << " " << sp.species[i] << "\n";
   }
   if (!out) throw std::runtime_error(out_path + ": write failed (disk full?)");
 }

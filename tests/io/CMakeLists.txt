@@ -1,3 +1,13 @@
 add_executable(test_io test_h5md_roundtrip.cpp)
 target_link_libraries(test_io granular_h5md GTest::gtest_main)
 gtest_discover_tests(test_io PROPERTIES LABELS "unit;io")
+
+add_executable(test_restart test_restart.cpp)
+target_link_libraries(test_restart granular_sim GTest::gtest_main)
+gtest_discover_tests(test_restart PROPERTIES LABELS "io;physics")
+
+# Other tools read our files (Debian python3-h5py, python3-ase, hdf5-tools, lammps).
+add_test(NAME interop_h5py_ase_lammps
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_interop.py $<TARGET_FILE:granular>
+          ${CMAKE_CURRENT_BINARY_DIR}/interop)
+set_tests_properties(interop_h5py_ase_lammps PROPERTIES LABELS "io")
