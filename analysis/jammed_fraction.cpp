@@ -11,22 +11,52 @@
 namespace granular::analysis {
 namespace {
 
-// Residual of the smooth step at one area fraction (MODEL.md 6, f = 1/2 at phi_C):
-//   r_k = sqrt(w_k) [f_k - Phi((phi_k - phi_C) / w)],  w_k = n_k / (F_k (1 - F_k)) frozen.
-struct JammedFractionResidual {
-  double phi, f, weight;
+double step(double phi, double phi_C, double w) { return 0.5 * (1.0 + std::erf((phi - phi_C) / (w * M_SQRT2))); }
+
+// The smooth step (MODEL.md 6, f = 1/2 at phi_C): F(phi) = Phi((phi - phi_C) / w).
+template <typename T>
+T step_of(double phi, const T& phi_C, const T& w) {
+  T F = T(0.5) * (T(1.0) + erf((T(phi) - phi_C) / (w * T(M_SQRT2))));
+  if (F < T(1e-12)) F = T(1e-12);
+  if (F > T(1.0 - 1e-12)) F = T(1.0 - 1e-12);
+  return F;
+}
+
+// Binomial deviance residual of one area fraction with n_k samples, f_k of them jammed:
+//   r_k = sign(f_k - F_k) sqrt(2 n_k [f_k ln(f_k / F_k) + (1 - f_k) ln((1 - f_k) / (1 - F_k))]),
+// so sum r_k^2 = -2 ln L + const and least squares is the binomial maximum likelihood.
+struct JammedFractionDeviance {
+  double phi, f;
+  int n;
   template <typename T>
   bool operator()(const T* phi_C, const T* width, T* r) const {
-    const T F = T(0.5) * (T(1.0) + erf((T(phi) - phi_C[0]) / (width[0] * T(M_SQRT2))));
-    r[0] = T(std::sqrt(weight)) * (T(f) - F);
+    const T F = step_of(phi, phi_C[0], width[0]);
+    T d = T(0.0);
+    if (f > 0) d += T(f) * log(T(f) / F);
+    if (f < 1) d += T(1.0 - f) * log(T(1.0 - f) / (T(1.0) - F));
+    d *= T(2.0 * n);
+    // Near f = F the square root loses its derivative; there r equals the Pearson residual.
+    if (d < T(1e-20)) r[0] = (T(f) - F) * sqrt(T(n) / (F * (T(1.0) - F)));
+    else r[0] = (T(f) > F ? T(1.0) : T(-1.0)) * sqrt(d);
     return true;
   }
 };
 
-double step(double phi, double phi_C, double w) { return 0.5 * (1.0 + std::erf((phi - phi_C) / (w * M_SQRT2))); }
+// Pearson residual with the binomial variance frozen at the estimate,
+//   r_k = sqrt(n_k / (F^_k (1 - F^_k))) [f_k - F(phi_k)],
+// whose J^T J at the estimate is the binomial Fisher information: ceres::Covariance of this
+// problem is the asymptotic covariance of the maximum-likelihood estimate.
+struct JammedFractionPearson {
+  double phi, f, weight;
+  template <typename T>
+  bool operator()(const T* phi_C, const T* width, T* r) const {
+    r[0] = T(std::sqrt(weight)) * (T(f) - step_of(phi, phi_C[0], width[0]));
+    return true;
+  }
+};
 
 double binomial_weight(int n, double F) {
-  F = std::clamp(F, 1e-9, 1.0 - 1e-9);
+  F = std::clamp(F, 1e-12, 1.0 - 1e-12);
   return double(n) / (F * (1.0 - F));
 }
 
@@ -36,48 +66,60 @@ struct StepFit {
   bool width_at_bound = false;
 };
 
-// Brackets the f = 1/2 crossing: (largest phi with f < 1/2 below the first phi with f > 1/2).
+// The gap that holds the step: from the largest phi with f = 0 to the smallest phi above it
+// with f = 1 (empty when the data never go from 0 to 1).
 std::optional<std::pair<double, double>> bracket(const std::vector<JammedFractionPoint>& pts) {
-  auto hi = std::find_if(pts.begin(), pts.end(), [](const auto& p) { return p.f() > 0.5; });
-  if (hi == pts.end()) return std::nullopt;
-  for (auto lo = hi; lo != pts.begin();) {
-    --lo;
-    if (lo->f() < 0.5) return std::make_pair(lo->phi, hi->phi);
+  for (std::size_t hi = 0; hi < pts.size(); ++hi) {
+    if (pts[hi].jammed != pts[hi].samples) continue;
+    for (std::size_t lo = hi; lo-- > 0;)
+      if (pts[lo].jammed == 0) return std::make_pair(pts[lo].phi, pts[hi].phi);
   }
   return std::nullopt;
+}
+
+// f crosses 1/2 somewhere: some phi has f < 1/2 below some phi with f > 1/2.
+bool crosses_half(const std::vector<JammedFractionPoint>& pts) {
+  bool below = false;
+  for (const auto& p : pts) {
+    if (p.f() < 0.5) below = true;
+    if (p.f() > 0.5 && below) return true;
+  }
+  return false;
 }
 
 bool has_intermediate(const std::vector<JammedFractionPoint>& pts) {
   return std::any_of(pts.begin(), pts.end(), [](const auto& p) { return p.jammed > 0 && p.jammed < p.samples; });
 }
 
-StepFit fit_step(const std::vector<JammedFractionPoint>& pts, double phi_C0, double w0, bool with_errors) {
+void bound(ceres::Problem& problem, double& phi_C, double& width, const std::vector<JammedFractionPoint>& pts) {
   const double range = pts.back().phi - pts.front().phi;
-  double phi_C = phi_C0, width = w0;
-  ceres::Solver::Options so = detail::solver_options();
-  StepFit out{};
-  for (int iter = 0; iter < 30; ++iter) {
+  problem.SetParameterLowerBound(&width, 0, 1e-4 * range);
+  problem.SetParameterUpperBound(&width, 0, 10 * range);
+  problem.SetParameterLowerBound(&phi_C, 0, pts.front().phi - range);
+  problem.SetParameterUpperBound(&phi_C, 0, pts.back().phi + range);
+}
+
+StepFit fit_step(const std::vector<JammedFractionPoint>& pts, double phi_C0, double w0, bool with_errors) {
+  StepFit out{phi_C0, w0, std::nullopt, false};
+  {
     ceres::Problem problem;
-    for (const auto& p : pts) {
-      auto* cost = new ceres::AutoDiffCostFunction<JammedFractionResidual, 1, 1, 1>(
-          new JammedFractionResidual{p.phi, p.f(), binomial_weight(p.samples, step(p.phi, phi_C, width))});
-      problem.AddResidualBlock(cost, nullptr, &phi_C, &width);
-    }
-    problem.SetParameterLowerBound(&width, 0, 1e-6 * std::max(range, 1e-3));
-    problem.SetParameterUpperBound(&width, 0, 10 * range);
-    problem.SetParameterLowerBound(&phi_C, 0, pts.front().phi - range);
-    problem.SetParameterUpperBound(&phi_C, 0, pts.back().phi + range);
-    const double before_c = phi_C, before_w = width;
+    for (const auto& p : pts)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JammedFractionDeviance, 1, 1, 1>(
+                                   new JammedFractionDeviance{p.phi, p.f(), p.samples}),
+                               nullptr, &out.phi_C, &out.width);
+    bound(problem, out.phi_C, out.width, pts);
     ceres::Solver::Summary summary;
-    ceres::Solve(so, &problem, &summary);
-    const bool settled = std::abs(phi_C - before_c) < 1e-12 && std::abs(width - before_w) < 1e-12 * (1 + width);
-    if (settled || iter == 29) {
-      out.width_at_bound = detail::at_bound(problem, &width);
-      if (with_errors) out.errors = detail::standard_errors(problem, {&phi_C, &width});
-      break;
-    }
+    ceres::Solve(detail::solver_options(), &problem, &summary);
+    out.width_at_bound = detail::at_bound(problem, &out.width);
   }
-  out.phi_C = phi_C, out.width = width;
+  if (with_errors) {
+    ceres::Problem problem;
+    for (const auto& p : pts)
+      problem.AddResidualBlock(new ceres::AutoDiffCostFunction<JammedFractionPearson, 1, 1, 1>(new JammedFractionPearson{
+                                   p.phi, p.f(), binomial_weight(p.samples, step(p.phi, out.phi_C, out.width))}),
+                               nullptr, &out.phi_C, &out.width);
+    out.errors = detail::standard_errors(problem, {&out.phi_C, &out.width});
+  }
   return out;
 }
 
@@ -115,25 +157,27 @@ JammedFractionFit fit_jammed_fraction(double mu, const std::vector<JammedFractio
   if (std::all_of(pts.begin(), pts.end(), [](const auto& p) { return p.jammed == p.samples; }))
     return refuse(fmt::format("every QS sample has S > S_th = {:g}: phi_C lies below phi = {:g}", o.s_threshold,
                               pts.front().phi));
+  if (!crosses_half(pts)) return refuse("f never crosses 1/2 from below: no jamming transition in the data");
   auto br = bracket(pts);
-  if (!br) return refuse("f never crosses 1/2 from below: no jamming transition in the data");
-
-  if (!has_intermediate(pts)) {
-    // A step sharper than the phi spacing: only the bracket is known (uniform within the gap).
+  auto bracketed = [&](const std::string& why) {
+    // Only the gap is known: phi_C uniform within it.
+    if (!br) return refuse(why + ", and no phi with f = 0 lies below one with f = 1 to bracket phi_C");
     fit.method = "bracket";
     fit.phi_C = Estimate{0.5 * (br->first + br->second), (br->second - br->first) / std::sqrt(12.0)};
-    fit.not_fitted.push_back({"phi_C_width", mu, "no area fraction has 0 < f < 1: the step is sharper than the phi spacing"});
+    fit.not_fitted.push_back({"phi_C_width", mu, why});
     fit.quality = {0.0, int(pts.size()) - 2};
     return fit;
-  }
+  };
+  if (!has_intermediate(pts)) return bracketed("no area fraction has 0 < f < 1: the step is sharper than the phi spacing");
 
-  const double w0 = std::max(0.5 * (br->second - br->first), 1e-4);
-  StepFit best = fit_step(pts, 0.5 * (br->first + br->second), w0, true);
+  const double gap = br ? br->second - br->first : pts.back().phi - pts.front().phi;
+  const double start = br ? 0.5 * (br->first + br->second) : 0.5 * (pts.front().phi + pts.back().phi);
+  StepFit best = fit_step(pts, start, std::max(0.25 * gap, 1e-4), true);
+  if (best.width_at_bound) return bracketed("the step width runs to zero (the samples are separated): the width is unresolved");
   fit.method = "erf fit";
   if (!best.errors) return refuse("the jammed-fraction covariance is rank deficient");
   fit.phi_C = Estimate{best.phi_C, (*best.errors)[0]};
   fit.width = Estimate{best.width, (*best.errors)[1]};
-  fit.width->at_bound = best.width_at_bound;
   double chi2 = 0;
   for (const auto& p : pts) {
     const double F = step(p.phi, best.phi_C, best.width);
@@ -147,13 +191,13 @@ JammedFractionFit fit_jammed_fraction(double mu, const std::vector<JammedFractio
     for (int b = 0; b < o.bootstrap; ++b) {
       std::vector<JammedFractionPoint> re = pts;
       for (auto& p : re) p.jammed = std::binomial_distribution<int>(p.samples, p.f())(rng);
-      auto rb = bracket(re);
-      if (!rb) continue;  // the replicate lost the crossing altogether (rare): no phi_C
-      if (!has_intermediate(re)) {
-        reps_c.push_back(0.5 * (rb->first + rb->second));
+      if (!crosses_half(re)) continue;  // the replicate lost the transition (rare): no phi_C
+      StepFit r = fit_step(re, best.phi_C, best.width, false);
+      if (!has_intermediate(re) || r.width_at_bound) {
+        auto rb = bracket(re);  // treated like the data: only the gap is known
+        if (rb) reps_c.push_back(0.5 * (rb->first + rb->second));
         continue;
       }
-      StepFit r = fit_step(re, best.phi_C, best.width, false);
       reps_c.push_back(r.phi_C);
       reps_w.push_back(r.width);
     }

@@ -39,12 +39,13 @@ struct JammedFractionFit {
 // Counts per phi of the samples of one mu (all samples are assumed to share mu).
 std::vector<JammedFractionPoint> jammed_fraction(const std::vector<QsSample>& samples, double s_threshold);
 
-// Maximum-likelihood fit of the binomial counts: iteratively reweighted least squares with
-// residual sqrt(n_k / (F_k (1 - F_k))) (f_k - F(phi_k)), the weights frozen at the previous
-// iterate, converges to the binomial maximum-likelihood estimate, and ceres::Covariance of the
-// last iteration is then the inverse Fisher information. Bootstrap: over samples (each phi's
-// samples redrawn with replacement). Without any f strictly between 0 and 1 the step width is
-// unresolved: phi_C is the middle of the bracketing gap, its error the gap / sqrt(12).
+// Maximum-likelihood fit of the binomial counts: least squares of the binomial deviance
+// residuals (sum r^2 = -2 ln L + const); the standard errors are ceres::Covariance of the
+// Pearson residuals with the variance frozen at the estimate, i.e. the inverse Fisher
+// information. Bootstrap: over samples (each phi's samples redrawn with replacement).
+// When no f lies strictly between 0 and 1, or the width runs to zero (separated samples), the
+// step is unresolved: phi_C is the middle of the gap between the last f = 0 and the first
+// f = 1, its error the gap / sqrt(12) (uniform), and the width is not fitted.
 JammedFractionFit fit_jammed_fraction(double mu, const std::vector<JammedFractionPoint>& points,
                                       const JammedFractionOptions& options = {});
 

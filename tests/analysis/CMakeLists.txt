@@ -1,0 +1,11 @@
+add_executable(test_analysis
+  test_block_average.cpp
+  test_hysteresis.cpp
+  test_jammed_fraction.cpp
+  test_collapse_quality.cpp
+  test_solid_collapse.cpp
+  test_liquid_collapse.cpp
+  test_low_shear.cpp
+  test_run_fit.cpp)
+target_link_libraries(test_analysis granular_analysis granular_h5md GTest::gtest_main)
+gtest_discover_tests(test_analysis PROPERTIES LABELS "unit;analysis")
