@@ -1,12 +1,11 @@
 // `granular render`: draw H5MD snapshots off-screen (OSMesa or EGL surfaceless) as PNG.
 // Parsing only; the work is render::run_render_job (render/render_job.hpp), which the tests
-// call through this same subcommand.
-#include <CLI/CLI.hpp>
-
+// call through this same subcommand. Errors propagate as exceptions to main().
 #include <iostream>
 #include <memory>
 #include <string>
 
+#include "commands.hpp"
 #include "render_job.hpp"
 
 void register_render(CLI::App& app) {
@@ -42,9 +41,12 @@ void register_render(CLI::App& app) {
                   "|p|/sqrt(mT) at the top of the colour bar (magnitude colouring)")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->callback([a] {
-    RenderJob job = a->job;
-    if (!a->backend.empty()) job.backend = parse_backend(a->backend);
-    job.style.colouring = parse_colouring(a->colour);
-    run_render_job(job, &std::cout);
+    granular::cli::g_action = [a]() -> int {
+      RenderJob job = a->job;
+      if (!a->backend.empty()) job.backend = parse_backend(a->backend);
+      job.style.colouring = parse_colouring(a->colour);
+      run_render_job(job, &std::cout);
+      return 0;
+    };
   });
 }

@@ -1,11 +1,15 @@
 // granular run CONFIG.toml [--set section.key=value ...] [-o OUT.h5] [--threads N] [--quiet]
+//               [--sample K]
+// With [system] samples = K > 1 it runs the ensemble: one file per sample (ensemble.hpp).
 #include <omp.h>
 
 #include <fmt/format.h>
 
 #include "commands.hpp"
 #include "sim/config/config.hpp"
+#include "sim/protocol/ensemble.hpp"
 #include "sim/protocol/protocols.hpp"
+#include "sim/protocol/sweep.hpp"
 #include "sim/protocol/run_driver.hpp"
 
 namespace {
@@ -14,6 +18,7 @@ struct RunArgs {
   std::vector<std::string> sets;
   std::string output;
   int threads = 0;
+  long long sample = -1;
   bool quiet = false, overwrite = false;
 };
 }  // namespace
@@ -27,6 +32,8 @@ void register_run(CLI::App& app) {
   run->add_option("--threads", args->threads,
                   "OpenMP threads for the force loop (default: all cores for N >= 4000, else 1)");
   run->add_flag("--quiet", args->quiet, "no progress output");
+  run->add_option("--sample", args->sample,
+                  "with system.samples = K: run only sample k (0..K-1), e.g. one per cluster job");
   run->add_flag("--overwrite", args->overwrite, "replace an existing output instead of resuming it");
   run->callback([args] {
     granular::cli::g_action = [args]() -> int {
@@ -37,7 +44,18 @@ void register_run(CLI::App& app) {
       o.quiet = args->quiet;
       o.overwrite = args->overwrite;
       o.command_line = granular::cli::g_command_line;
+      // Refuse a sweep whose rates do not fit before any file is written.
+      if (config.protocol.kind == "sweep")
+        (void)granular::sweep_points(config.protocol.rate_max, config.protocol.rate_min, config.protocol.step_factor);
       granular::install_stop_handlers();
+      const std::int64_t samples = config.system.samples;
+      if (args->sample >= samples)
+        throw granular::ConfigError(fmt::format("--sample {} is out of range: system.samples = {}", args->sample, samples));
+      if (samples > 1 || args->sample >= 0) {
+        const std::int64_t first = args->sample >= 0 ? args->sample : 0;
+        const std::int64_t last = args->sample >= 0 ? args->sample + 1 : samples;
+        return granular::run_ensemble(config, o, first, last);
+      }
       granular::RunDriver driver(std::move(config), o);
       if (!driver.prepare()) {
         fmt::print("granular: {} already holds the completed run; nothing to do\n",

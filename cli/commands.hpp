@@ -16,3 +16,10 @@ extern std::string g_command_line;
 void register_run(CLI::App& app);
 void register_config(CLI::App& app);
 void register_export(CLI::App& app);
+// Optional parts (compiled in when their library is built; see cli/CMakeLists.txt).
+void register_fit(CLI::App& app);
+void register_figure(CLI::App& app);
+void register_paper(CLI::App& app);
+void register_render(CLI::App& app);
+void register_plan(CLI::App& app);
+void register_sweep(CLI::App& app);

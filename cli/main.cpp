@@ -19,7 +19,24 @@ int main(int argc, char** argv) {
   register_run(app);
   register_config(app);
   register_export(app);
-  // GRANULAR_EXTRA_COMMANDS
+#ifdef GRANULAR_HAS_FIT
+  register_fit(app);
+#endif
+#ifdef GRANULAR_HAS_FIGURE
+  register_figure(app);
+#endif
+#ifdef GRANULAR_HAS_PAPER
+  register_paper(app);
+#endif
+#ifdef GRANULAR_HAS_RENDER
+  register_render(app);
+#endif
+#ifdef GRANULAR_HAS_PLAN
+  register_plan(app);
+#endif
+#ifdef GRANULAR_HAS_SWEEP
+  register_sweep(app);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
