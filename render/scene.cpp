@@ -67,7 +67,8 @@ void add_legend(Scene& s, const PixelRect& box, double px_per_unit, int top, int
     text_left = box.x + bar_w + 2 * kCellWidth * scale;
     add_text(s, "colour: |p|/sqrt(mT)", text_left, top, scale, kInk);
   }
-  const std::string ref = "arrow for |p|/sqrt(mT) = 1:";
+  char ref[96];
+  std::snprintf(ref, sizeof ref, "arrow for |p|/sqrt(mT) = 1 (%g sigma_0):", style.arrow_scale);
   add_text(s, ref, text_left, top + line, scale, kInk);
   const float len = float(style.arrow_scale * px_per_unit);
   s.legend_arrows.push_back({float(text_left), float(s.height - top - 2 * line - line / 2), len, 0.0f, kInk});

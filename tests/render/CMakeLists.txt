@@ -16,5 +16,6 @@ gtest_discover_tests(test_render_pixels PROPERTIES LABELS "unit;render")
 
 # The `granular render` subcommand itself (cli/cmd_render.cpp): errors, --all, --panel.
 add_executable(test_render_cli test_render_cli.cpp ${CMAKE_SOURCE_DIR}/cli/cmd_render.cpp)
+target_include_directories(test_render_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli)
 target_link_libraries(test_render_cli granular_render CLI11::CLI11 GTest::gtest_main)
 gtest_discover_tests(test_render_cli PROPERTIES LABELS "unit;render")

@@ -5,20 +5,30 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 
+#include "commands.hpp"
 #include "h5.hpp"
 #include "image.hpp"
 #include "render_job.hpp"
 #include "snapshot_fixture.hpp"
 
-void register_render(CLI::App& app);
+// Defined by cli/main.cpp in the binary.
+namespace granular::cli {
+Action g_action;
+std::string g_command_line;
+}  // namespace granular::cli
 
 namespace {
 
-// Parses and runs `granular render ARGS`; rethrows what the subcommand throws.
+// Parses `granular render ARGS` and runs its action as main() does; rethrows what the
+// subcommand throws (main prints it as "granular: error: ...").
 void granular_render(const std::string& args) {
+  granular::cli::g_action = nullptr;
   CLI::App app("granular");
+  app.require_subcommand(1);
   register_render(app);
   app.parse("render " + args, false);
+  ASSERT_TRUE(granular::cli::g_action);
+  EXPECT_EQ(granular::cli::g_action(), 0);
 }
 
 std::string error_of(const std::string& args) {
