@@ -1,6 +1,8 @@
 // Run files written exactly as the simulator writes them (h5md::Writer, docs/FORMAT.md), for
 // the reader and `granular fit` tests.
 #pragma once
+#include <unistd.h>
+
 #include <filesystem>
 #include <map>
 #include <string>
@@ -55,8 +57,9 @@ inline void write_sweep_run(const std::string& path, const h5md::FileHeader& h, 
   w.commit();
 }
 
+// A new empty directory, private to this process (ctest runs tests in parallel processes).
 inline std::string fresh_dir(const std::string& name) {
-  auto d = std::filesystem::path(::testing::TempDir()) / name;
+  auto d = std::filesystem::path(::testing::TempDir()) / (name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d.string();

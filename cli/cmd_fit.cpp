@@ -1,0 +1,59 @@
+// `granular fit RUNS... -o REPORT_DIR`: the analysis toolkit on a run set. Parsing only; the
+// work is analysis::run_fit (analysis/run_fit.hpp), which the tests call directly.
+#include <fmt/format.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "analysis/run_fit.hpp"
+#include "commands.hpp"
+
+void register_fit(CLI::App& app) {
+  using namespace granular::analysis;
+  struct Args {
+    std::vector<std::string> runs;
+    std::string out, loss = "huber";
+    AnalysisOptions options;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "fit", "Fit a run set: flow curves, hysteresis area, phi_C, solid/liquid collapses, low-shear limits");
+  sub->add_option("runs", a->runs, "RUNS: H5MD run files, or directories searched recursively for *.h5")->required();
+  sub->add_option("-o,--output", a->out, "REPORT_DIR: receives fit.json and report.md")->required();
+  sub->add_option("--s-threshold", a->options.s_threshold, "S_th: a QS sample is jammed when S > S_th")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->add_option("--alpha-threshold", a->options.alpha_threshold, "alpha_th of the hysteretic region")
+      ->capture_default_str();
+  sub->add_flag("--tie-phi-s0", a->options.tie_phi_S0, "hold phi_S(0) = phi_C(0), as the paper does");
+  sub->add_option("--liquid-max-rate", a->options.liquid_max_rate,
+                  "use liquid-branch points up to this shear rate in the Bagnold collapse")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--min-points", a->options.min_points_per_mu, "points per mu a collapse needs")
+      ->capture_default_str()->check(CLI::Range(2, 1000));
+  sub->add_option("--bootstrap", a->options.fit.bootstrap, "bootstrap replicates (0: none)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
+  sub->add_option("--seed", a->options.fit.seed, "seed of the bootstrap")->capture_default_str();
+  sub->add_option("--loss", a->loss, "robust loss of the collapse fits")
+      ->check(CLI::IsMember({"none", "huber", "cauchy"}))->capture_default_str();
+  sub->add_option("--loss-scale", a->options.fit.loss_scale, "where the robust loss sets in, in standard errors")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  sub->callback([a] {
+    granular::cli::g_action = [a]() -> int {
+      AnalysisOptions o = a->options;
+      o.fit.loss = a->loss == "none" ? Loss::none : a->loss == "cauchy" ? Loss::cauchy : Loss::huber;
+      FitReport r = run_fit(a->runs, a->out, o);
+      fmt::print("read {} run file(s), skipped {}; wrote {}/fit.json and {}/report.md\n", r.files.size(),
+                 r.skipped.size(), a->out, a->out);
+      for (const auto& [file, why] : r.skipped) fmt::print("  skipped {}: {}\n", file, why);
+      for (const auto& m : r.per_mu) {
+        auto show = [](const std::optional<Estimate>& e) {
+          return e ? fmt::format("{:.4f}({:.0f})", e->value, e->fixed ? 0.0 : 1e4 * e->error) : std::string("-");
+        };
+        fmt::print("  mu = {:g}: phi_C {}  phi_S {}  phi_L {}\n", m.mu, show(m.phi_C), show(m.phi_S), show(m.phi_L));
+      }
+      if (!r.not_fitted.empty()) fmt::print("  {} quantities not fitted (see report.md)\n", r.not_fitted.size());
+      return 0;
+    };
+  });
+}
