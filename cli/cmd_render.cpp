@@ -22,10 +22,11 @@ void register_render(CLI::App& app) {
                     ->default_val(-1);
   sub->add_flag("--all", a->job.all, "render every frame into OUT_DIR/frame_00000.png, ... (a movie)")
       ->excludes(frame);
+  sub->add_flag("--list", a->job.list, "list the frames (index, step, strain, shear rate, sweep branch) and exit");
   sub->add_option("--panel", a->job.panels,
                   "FILE.h5:K, given twice draws panels (a) and (b) side by side (e.g. decreasing and "
                   "increasing branch at one rate)");
-  sub->add_option("-o,--output", a->job.output, "OUT.png, or OUT_DIR with --all")->required();
+  sub->add_option("-o,--output", a->job.output, "OUT.png, or OUT_DIR with --all");
   sub->add_option("--width", a->job.width, "image width in pixels")->default_val(1024)->check(CLI::Range(16, 16384));
   sub->add_option("--height", a->job.height, "image height in pixels")->default_val(1024)->check(CLI::Range(16, 16384));
   sub->add_option("--backend", a->backend,

@@ -11,7 +11,7 @@ pkg_check_modules(OSMESA IMPORTED_TARGET osmesa)  # gone in Mesa >= 25.1: EGL th
 add_library(granular_render STATIC
   gl_api.cpp gl_context.cpp gl_context_osmesa.cpp gl_context_egl.cpp
   peculiar_momentum.cpp periodic_images.cpp colour.cpp font5x7.cpp
-  panel.cpp scene.cpp renderer.cpp image_png.cpp render_job.cpp)
+  frame_list.cpp panel.cpp scene.cpp renderer.cpp image_png.cpp render_job.cpp)
 target_include_directories(granular_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granular_render PUBLIC granular_h5md PRIVATE OpenGL::OpenGL OpenGL::EGL PNG::PNG)
 if(OSMESA_FOUND)

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "frame_list.hpp"
 #include "peculiar_momentum.hpp"
 
 namespace granular::render {
@@ -20,18 +21,6 @@ std::optional<double> coordination_at(const h5md::Reader& r, std::int64_t step) 
   for (std::size_t i = 1; i < s.step.size(); ++i)
     if (std::llabs(s.step[i] - step) < std::llabs(s.step[best] - step)) best = i;
   return s.value[best];
-}
-
-// The branch of a sweep frame: the `sweep` table row whose `frame` column is k.
-std::string branch_of(const h5md::Reader& r, long k) {
-  if (!r.has_table("sweep")) return "";
-  const auto t = r.table("sweep");
-  auto f = t.columns.find("frame");
-  auto b = t.columns.find("branch");
-  if (f == t.columns.end() || b == t.columns.end()) return "";
-  for (std::size_t i = 0; i < f->second.size(); ++i)
-    if (std::llround(f->second[i]) == k) return std::llround(b->second[i]) == 0 ? "decreasing" : "increasing";
-  return "";
 }
 
 std::string format(const char* fmt, double v) {
@@ -61,7 +50,7 @@ Panel load_panel(const h5md::Reader& reader, long k) {
   p.shear_rate = f.shear_rate;
   p.strain = f.strain;
   p.coordination = coordination_at(reader, f.step);
-  p.branch = branch_of(reader, index);
+  p.branch = sweep_branch(reader, index);
   if (reader.root().exists("parameters/run") && reader.root().group("parameters/run").has_attr("protocol"))
     p.protocol = reader.run_string("protocol");
   p.frame_index = index;

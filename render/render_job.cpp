@@ -1,11 +1,11 @@
 #include "render_job.hpp"
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <ostream>
 #include <stdexcept>
 
+#include "frame_list.hpp"
 #include "h5md.hpp"
 #include "renderer.hpp"
 
@@ -45,6 +45,7 @@ void check(const RenderJob& job) {
   if (job.snapshot.empty() == job.panels.empty())
     throw std::invalid_argument("render: give either one SNAPSHOT.h5 or --panel FILE:FRAME options");
   if (job.all && !job.panels.empty()) throw std::invalid_argument("render: --all renders one snapshot, not panels");
+  if (job.list) return;
   if (job.output.empty()) throw std::invalid_argument("render: -o OUT.png (or OUT_DIR with --all) is required");
   if (job.width < 16 || job.height < 16) throw std::invalid_argument("render: --width and --height must be >= 16");
 }
@@ -53,6 +54,20 @@ void check(const RenderJob& job) {
 
 void run_render_job(const RenderJob& job, std::ostream* log) {
   check(job);
+  if (job.list) {
+    if (job.snapshot.empty()) throw std::invalid_argument("render: --list needs one SNAPSHOT.h5");
+    const h5md::Reader r(job.snapshot);
+    if (log) {
+      *log << "frame        step       strain   shear_rate  branch\n";
+      char line[160];
+      for (const FrameInfo& f : list_frames(r)) {
+        std::snprintf(line, sizeof line, "%5ld %11lld %12.6g %12.4e  %s\n", f.index, static_cast<long long>(f.step),
+                      f.strain, f.shear_rate, f.branch.empty() ? "-" : f.branch.c_str());
+        *log << line;
+      }
+    }
+    return;
+  }
   // Open and validate the inputs before creating a GL context, so that a bad file fails fast.
   std::vector<Panel> panels;
   std::optional<h5md::Reader> movie;

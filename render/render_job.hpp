@@ -22,6 +22,7 @@ struct RenderJob {
   std::string snapshot;            // one file ...
   long frame = -1;                 // ... its frame (negative counts from the end)
   bool all = false;                // ... or all its frames into the directory `output`
+  bool list = false;               // ... or only list its frames (index, step, strain, rate, branch)
   std::vector<std::string> panels; // or several files side by side: "A.h5:K", "B.h5:K"
   std::string output;              // OUT.png, or OUT_DIR with --all
   int width = 1024, height = 1024;
@@ -29,7 +30,8 @@ struct RenderJob {
   RenderStyle style;
 };
 
-// Checks the job, renders, writes the PNG(s); progress lines go to `log` if given.
+// Checks the job, renders, writes the PNG(s); progress lines (or the --list table) go to
+// `log` if given.
 // Errors: std::invalid_argument for a bad job, h5::Error (file and dataset named) for a bad
 // snapshot, a frame out of range or a file without velocities, std::runtime_error for GL/PNG.
 void run_render_job(const RenderJob& job, std::ostream* log = nullptr);

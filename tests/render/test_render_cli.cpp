@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <filesystem>
 
 #include "commands.hpp"
@@ -106,7 +107,17 @@ TEST(RenderCli, RejectsBadOptions) {
   const std::string in = fixture::write(tmp("cli_bad.h5"));
   EXPECT_THROW(granular_render(in + " -o " + tmp("x.png") + " --backend vulkan"), CLI::ValidationError);
   EXPECT_THROW(granular_render(in + " --all --frame 0 -o " + tmp("x")), CLI::ExcludesError);
-  EXPECT_THROW(granular_render(in), CLI::RequiredError);
+  EXPECT_NE(error_of(in).find("-o OUT.png"), std::string::npos);
   EXPECT_NE(error_of("-o " + tmp("x.png")).find("SNAPSHOT.h5"), std::string::npos);
   EXPECT_NE(error_of(in + " --panel " + in + ":0 -o " + tmp("x.png")).find("either"), std::string::npos);
+}
+
+TEST(RenderCli, ListPrintsOneLinePerFrame) {
+  const std::string in = fixture::write(tmp("cli_list.h5"), 2);
+  ::testing::internal::CaptureStdout();
+  granular_render(in + " --list");
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(out.find("decreasing"), std::string::npos) << out;
+  EXPECT_NE(out.find("increasing"), std::string::npos) << out;
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 3) << out;  // header + 2 frames
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "frame_list.hpp"
 #include "panel.hpp"
 #include "peculiar_momentum.hpp"
 #include "periodic_images.hpp"
@@ -135,4 +136,16 @@ TEST(RenderPanel, PanelSpecSplitsAtTheLastColon) {
   EXPECT_EQ(b.frame, -1);
   EXPECT_EQ(parse_panel_spec("run.h5:-2").frame, -2);
   EXPECT_THROW(parse_panel_spec(":3"), std::invalid_argument);
+}
+
+TEST(RenderPanel, ListsFramesWithStrainRateAndBranch) {
+  const std::string path = fixture::write(::testing::TempDir() + "/render_list.h5", 3);
+  const auto frames = list_frames(granular::h5md::Reader(path));
+  ASSERT_EQ(frames.size(), 3u);
+  EXPECT_EQ(frames[2].step, 200);
+  EXPECT_DOUBLE_EQ(frames[1].strain, 0.1);
+  EXPECT_DOUBLE_EQ(frames[1].shear_rate, fixture::kRate);
+  EXPECT_EQ(frames[0].branch, "decreasing");
+  EXPECT_EQ(frames[1].branch, "increasing");
+  EXPECT_EQ(frames[2].branch, "");  // not in the sweep table
 }
