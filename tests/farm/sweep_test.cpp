@@ -1,0 +1,238 @@
+// `granular sweep` end to end with the real binary: the MPI farm gives the same files as
+// the runs done one by one; a worker killed mid-run costs only that run, and a second
+// invocation completes the set without recomputing finished runs; a malformed plan is
+// rejected before anything runs.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "farm/manifest.hpp"
+#include "farm/plan.hpp"
+#include "farm/worker.hpp"
+#include "h5md.hpp"
+
+namespace fs = std::filesystem;
+using namespace granular;
+using nlohmann::json;
+
+namespace {
+
+const std::string kExe = FARM_GRANULAR_EXE;
+
+// A fresh folder with a tiny base config: 64 disks, a few hundred SL steps.
+fs::path fresh(const std::string& name) {
+  const fs::path d = fs::path(FARM_TEST_DIR) / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  std::ofstream(d / "base.toml") << "[system]\nN = 64\nphi = 0.84\nseed = 5\n"
+                                    "[protocol]\nkind = \"sllod\"\nshear_rate = 1e-3\nsteps = 300\nwarmup_strain = 0\n"
+                                    "[output]\nseries_interval = 20\nsnapshot_interval = 100\ncheckpoint_interval = 2000\n";
+  return d;
+}
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<std::string> a = args;
+  std::vector<char*> argv;
+  for (auto& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    FILE* f = std::fopen(log.c_str(), "a");
+    if (f) {
+      dup2(fileno(f), 1);
+      dup2(fileno(f), 2);
+    }
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int wait_for(pid_t pid) {
+  int st = 0;
+  waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+int run(const std::vector<std::string>& args, const fs::path& log) { return wait_for(spawn(args, log)); }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// Every frame and every series of two files, bit for bit, and the same completed summary.
+void expect_same_run(const std::string& a, const std::string& b) {
+  h5md::Reader ra(a), rb(b);
+  ASSERT_EQ(ra.frame_count(), rb.frame_count()) << a;
+  ASSERT_GE(ra.frame_count(), 2u);
+  for (std::size_t k = 0; k < ra.frame_count(); ++k) {
+    const auto fa = ra.frame(long(k)), fb = rb.frame(long(k));
+    EXPECT_EQ(fa.step, fb.step);
+    EXPECT_EQ(fa.strain, fb.strain);
+    EXPECT_EQ(fa.lees_edwards_offset, fb.lees_edwards_offset);
+    EXPECT_EQ(fa.position, fb.position) << a << " frame " << k;
+    EXPECT_EQ(fa.velocity, fb.velocity) << a << " frame " << k;
+    EXPECT_EQ(fa.angular_velocity, fb.angular_velocity) << a << " frame " << k;
+  }
+  ASSERT_EQ(ra.series_names(), rb.series_names());
+  for (const auto& n : ra.series_names()) {
+    const auto sa = ra.series(n), sb = rb.series(n);
+    EXPECT_EQ(sa.step, sb.step) << n;
+    EXPECT_EQ(sa.value, sb.value) << a << " series " << n;
+  }
+  EXPECT_EQ(ra.attrs("summary").at("completed"), 1.0);
+  EXPECT_EQ(ra.attrs("summary").at("S_mean"), rb.attrs("summary").at("S_mean"));
+}
+
+// Runs one run of the plan on its own, as a user would with `granular run`.
+void run_serially(const farm::Plan& plan, const farm::PlanRun& r, const fs::path& out) {
+  std::vector<std::string> a = {kExe};
+  for (const auto& s : farm::run_arguments(plan, r, out.string(), 1)) a.push_back(s);
+  ASSERT_EQ(run(a, out.string() + ".log"), 0) << slurp(out.string() + ".log");
+}
+
+json manifest(const fs::path& dir) { return json::parse(slurp(dir / "sweep.json")); }
+
+const json& entry(const json& m, const std::string& name) {
+  for (const auto& r : m["runs"])
+    if (r["name"] == name) return r;
+  throw std::runtime_error("no run " + name);
+}
+
+}  // namespace
+
+TEST(Sweep, MpiFarmOfSixRunsEqualsTheSerialRuns) {
+  const std::string mpirun = FARM_MPIRUN;
+  if (mpirun.empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path d = fresh("mpi_equals_serial");
+  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"contact.mu\" = [0.0, 2.0]\n"
+                                    "\"protocol.steps\" = [200, 400, 300]\n";
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const int rc = run({mpirun, "--oversubscribe", "-n", "3", kExe, "sweep", (d / "plan.toml").string(), "-o",
+                      (d / "out").string(), "--threads", "1"},
+                     d / "mpirun.log");
+  ASSERT_EQ(rc, 0) << slurp(d / "mpirun.log");
+  const farm::Plan plan = farm::load_plan((d / "plan.toml").string());
+  ASSERT_EQ(plan.runs.size(), 6u);
+  const json m = manifest(d / "out");
+  ASSERT_EQ(m["invocations"].size(), 1u);
+  EXPECT_EQ(m["invocations"][0]["mode"], "mpi");
+  EXPECT_EQ(m["invocations"][0]["workers"], 2);
+  std::vector<std::pair<double, std::int64_t>> starts;  // (start, steps)
+  for (const auto& r : plan.runs) {
+    const json& e = entry(m, r.name);
+    EXPECT_EQ(e["state"], "done") << r.name;
+    ASSERT_EQ(e["attempts"].size(), 1u) << r.name;
+    const json& a = e["attempts"][0];
+    EXPECT_GE(a["rank"].get<int>(), 1);  // rank 0 only hands out
+    EXPECT_LE(a["rank"].get<int>(), 2);
+    EXPECT_EQ(a["exit_status"], 0);
+    EXPECT_FALSE(a["resumed"].get<bool>());
+    EXPECT_GE(a["end_epoch"].get<double>(), a["start_epoch"].get<double>());
+    starts.emplace_back(a["start_epoch"].get<double>(), r.config.protocol.steps);
+    run_serially(plan, r, d / ("serial_" + r.file()));
+    expect_same_run((d / "out" / r.file()).string(), (d / ("serial_" + r.file())).string());
+  }
+  // Longest first: the two 400-step runs are the first two handed out.
+  std::sort(starts.begin(), starts.end());
+  EXPECT_EQ(starts[0].second, 400);
+  EXPECT_EQ(starts[1].second, 400);
+  EXPECT_EQ(starts[5].second, 200);
+}
+
+TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
+  const fs::path d = fresh("kill_and_resume");
+  // One long run (started first) and three short ones that finish while it runs.
+  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 400, 150000]\n";
+  const farm::Plan plan = farm::load_plan((d / "plan.toml").string());
+  const std::string long_run = plan.runs[3].name;
+  const fs::path out = d / "out";
+  const std::vector<std::string> sweep = {kExe, "sweep", (d / "plan.toml").string(), "-o", out.string(),
+                                          "--jobs", "2", "--local"};
+  const pid_t farm = spawn(sweep, d / "sweep1.log");
+  // Wait until the short runs are done and the long one has committed its first checkpoint.
+  long victim = 0;
+  for (int i = 0; i < 3000 && victim == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!fs::exists(out / "sweep.json")) continue;
+    json m;
+    try {
+      m = manifest(out);
+    } catch (const std::exception&) {
+      continue;  // never expected (atomic writes), but do not fail the wait on it
+    }
+    int done = 0;
+    for (const auto& r : m["runs"]) done += r["state"] == "done";
+    const json& e = entry(m, long_run);
+    if (done == 3 && e["state"] == "running" && fs::exists(out / plan.runs[3].file()))
+      victim = e["attempts"].back()["pid"].get<long>();
+  }
+  ASSERT_GT(victim, 0) << slurp(d / "sweep1.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(kill(pid_t(victim), SIGKILL), 0);
+  EXPECT_EQ(wait_for(farm), 1) << slurp(d / "sweep1.log");  // a run failed
+  json m1 = manifest(out);
+  EXPECT_EQ(entry(m1, long_run)["state"], "failed");
+  EXPECT_EQ(entry(m1, long_run)["attempts"][0]["signal"], SIGKILL);
+  EXPECT_EQ(m1["invocations"][0]["runs_done"], 3);
+  std::map<std::string, fs::file_time_type> mtimes;
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(entry(m1, plan.runs[k].name)["state"], "done");
+    mtimes[plan.runs[k].name] = fs::last_write_time(out / plan.runs[k].file());
+  }
+  const h5md::Reader partial((out / plan.runs[3].file()).string());
+  ASSERT_TRUE(partial.has_checkpoint());
+  EXPECT_EQ(partial.attrs("summary").count("completed"), 0u);
+
+  // Second invocation: only the killed run runs again, from its checkpoint.
+  ASSERT_EQ(run(sweep, d / "sweep2.log"), 0) << slurp(d / "sweep2.log");
+  const json m2 = manifest(out);
+  ASSERT_EQ(m2["invocations"].size(), 2u);
+  EXPECT_EQ(m2["invocations"][1]["runs_to_do"], 1);
+  EXPECT_EQ(m2["invocations"][1]["runs_already_done"], 3);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(entry(m2, plan.runs[k].name)["attempts"].size(), 1u);
+    EXPECT_EQ(fs::last_write_time(out / plan.runs[k].file()), mtimes[plan.runs[k].name]);
+  }
+  const json& e = entry(m2, long_run);
+  EXPECT_EQ(e["state"], "done");
+  ASSERT_EQ(e["attempts"].size(), 2u);
+  EXPECT_TRUE(e["attempts"][1]["resumed"].get<bool>());
+  EXPECT_NE(slurp(out / "logs" / (long_run + ".log")).find("resuming"), std::string::npos);
+  // The resumed run is the run: the same file as the long run done without a kill.
+  run_serially(plan, plan.runs[3], d / "serial_long.h5");
+  expect_same_run((out / plan.runs[3].file()).string(), (d / "serial_long.h5").string());
+}
+
+TEST(Sweep, MalformedPlanIsRejectedBeforeAnythingRuns) {
+  const fs::path d = fresh("malformed");
+  const std::map<std::string, std::string> bad = {
+      {"unknown_key", "[grid]\n\"contact.friction\" = [0.0, 1.0]\n"},
+      {"empty_range", "[grid]\n\"system.phi\" = {start = 0.84, stop = 0.80, step = 0.01}\n"},
+      {"phi_out_of_range", "[grid]\n\"contact.mu\" = [0.0, 1.0]\n\"system.phi\" = [0.80, 0.92]\n"}};
+  for (const auto& [name, grid] : bad) {
+    std::ofstream(d / (name + ".toml")) << "base = \"base.toml\"\n" << grid;
+    const fs::path out = d / ("out_" + name);
+    const fs::path log = d / (name + ".log");
+    EXPECT_EQ(run({kExe, "sweep", (d / (name + ".toml")).string(), "-o", out.string(), "--local"}, log), 1) << name;
+    EXPECT_FALSE(fs::exists(out)) << name << ": something was created";
+    EXPECT_NE(slurp(log).find("error"), std::string::npos) << slurp(log);
+  }
+  EXPECT_NE(slurp(d / "phi_out_of_range.log").find("system.phi = 0.92 is out of range"), std::string::npos);
+  EXPECT_NE(slurp(d / "unknown_key.log").find("contact.friction"), std::string::npos);
+  EXPECT_NE(slurp(d / "empty_range.log").find("empty range"), std::string::npos);
+}
