@@ -10,7 +10,7 @@ namespace {
 
 // The loop over owners [begin, end): forces go to (fx, fy, tq), which are the particle
 // arrays for one thread or that thread's private buffer.
-template <bool kObserve>
+template <bool kObserve, bool kEnergy>
 void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& list,
                const LeesEdwardsBox& box, const ContactParams& law, const ForceRequest& req,
                double* fx, double* fy, double* tq, ContactSums& sums, std::vector<std::int32_t>* pairs) {
@@ -33,7 +33,8 @@ void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& l
       const double sigma = ri + rad[j];
       const double r2 = dx * dx + dy * dy;
       if (r2 >= sigma * sigma) {
-        ut_slot[k] = 0.0;  // contact ended: the history is discarded
+        if constexpr (kEnergy) sums.dissipated += 0.5 * law.kt * ut_slot[k] * ut_slot[k];
+        ut_slot[k] = 0.0;  // contact ended: the history (and its spring energy) is discarded
         continue;
       }
       const double r = std::sqrt(r2);
@@ -44,8 +45,16 @@ void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& l
       const double vn = dvx * nx + dvy * ny;
       const double vt = dvx * tx + dvy * ty - (ri * wi + rad[j] * om[j]);
       const double delta = sigma - r;
-      const ContactForce c = evaluate_contact(law, delta, vn, vt, ut_slot[k], req.dt);
+      const double ut = ut_slot[k];
+      const ContactForce c = evaluate_contact(law, delta, vn, vt, ut, req.dt);
       if (req.update_history) ut_slot[k] = c.ut_next;
+      if constexpr (kEnergy) {
+        // Energy leaving the grains, -(F . v_contact) dt, minus what the springs store:
+        // d(k_n delta^2/2) = -k_n delta v_n dt, d(k_t u_t^2/2) = k_t u_t du_t (MODEL.md section 2).
+        const double du = req.update_history ? c.ut_next - ut : 0.0;
+        sums.dissipated += -(c.fn * vn + c.ft * vt) * req.dt + law.kn * delta * vn * req.dt - law.kt * ut * du;
+        sums.virial_xy += dx * (c.fn * ny + c.ft * ty);
+      }
       const double Fx = c.fn * nx + c.ft * tx;
       const double Fy = c.fn * ny + c.ft * ty;
       fxi += Fx;
@@ -55,13 +64,10 @@ void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& l
       fy[j] -= Fy;
       tq[j] -= rad[j] * c.ft;
       if constexpr (kObserve) {
-        sums.virial_xy += dx * Fy;
         sums.virial_yx += dy * Fx;
         sums.virial_xx += dx * Fx;
         sums.virial_yy += dy * Fy;
         sums.elastic_energy += 0.5 * law.kn * delta * delta + 0.5 * law.kt * ut_slot[k] * ut_slot[k];
-        // Power dissipated: -(F . v_rel at the contact point) split into normal and tangential.
-        sums.dissipation_rate -= c.fn * vn + c.ft * vt - law.kn * delta * vn + law.kt * ut_slot[k] * vt;
         ++sums.contacts;
         pairs->push_back(static_cast<std::int32_t>(i));
         pairs->push_back(static_cast<std::int32_t>(j));
@@ -71,6 +77,17 @@ void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& l
     fy[i] += fyi;
     tq[i] += tqi;
   }
+}
+
+void dispatch(std::size_t begin, std::size_t end, Particles& p, NeighborList& list, const LeesEdwardsBox& box,
+              const ContactParams& law, const ForceRequest& req, double* fx, double* fy, double* tq,
+              ContactSums& sums, std::vector<std::int32_t>* pairs) {
+  if (req.observe)
+    pair_loop<true, true>(begin, end, p, list, box, law, req, fx, fy, tq, sums, pairs);
+  else if (req.energy)
+    pair_loop<false, true>(begin, end, p, list, box, law, req, fx, fy, tq, sums, pairs);
+  else
+    pair_loop<false, false>(begin, end, p, list, box, law, req, fx, fy, tq, sums, pairs);
 }
 
 }  // namespace
@@ -90,10 +107,7 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
     std::fill(p.fy.begin(), p.fy.end(), 0.0);
     std::fill(p.torque.begin(), p.torque.end(), 0.0);
     thread_pairs_[0].clear();
-    if (req.observe)
-      pair_loop<true>(0, n, p, list, box, law, req, p.fx.data(), p.fy.data(), p.torque.data(), total, &thread_pairs_[0]);
-    else
-      pair_loop<false>(0, n, p, list, box, law, req, p.fx.data(), p.fy.data(), p.torque.data(), total, nullptr);
+    dispatch(0, n, p, list, box, law, req, p.fx.data(), p.fy.data(), p.torque.data(), total, &thread_pairs_[0]);
   } else {
     // Each thread owns a contiguous range of owners (balanced by pair count) and a private
     // force buffer; buffers are summed in thread order, so results are deterministic for a
@@ -115,10 +129,7 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
       s = {};
       auto& pr = thread_pairs_[static_cast<std::size_t>(t)];
       pr.clear();
-      if (req.observe)
-        pair_loop<true>(lower(t), lower(t + 1), p, list, box, law, req, buf.data(), buf.data() + n, buf.data() + 2 * n, s, &pr);
-      else
-        pair_loop<false>(lower(t), lower(t + 1), p, list, box, law, req, buf.data(), buf.data() + n, buf.data() + 2 * n, s, nullptr);
+      dispatch(lower(t), lower(t + 1), p, list, box, law, req, buf.data(), buf.data() + n, buf.data() + 2 * n, s, &pr);
 #pragma omp barrier
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i) {
@@ -141,7 +152,7 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
       total.virial_xx += s.virial_xx;
       total.virial_yy += s.virial_yy;
       total.elastic_energy += s.elastic_energy;
-      total.dissipation_rate += s.dissipation_rate;
+      total.dissipated += s.dissipated;
       total.contacts += s.contacts;
     }
   }

@@ -17,7 +17,7 @@ namespace granular {
 struct ContactSums {
   double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0;  // sum r_a f_b
   double elastic_energy = 0;  // sum k_n delta^2 / 2 + k_t u_t^2 / 2
-  double dissipation_rate = 0;  // power removed by dashpots and sliding (>= 0)
+  double dissipated = 0;  // energy removed in this step by dashpots, sliding, and discarded springs (>= 0)
   std::int64_t contacts = 0;
 };
 
@@ -26,6 +26,7 @@ struct ForceRequest {
   double dt = 0;           // for the tangential displacement update
   bool update_history = true;
   bool observe = false;    // fill ContactSums and per-particle contact counts
+  bool energy = false;     // fill virial_xy and dissipated (energy balance, stress control)
 };
 
 class PairForces {

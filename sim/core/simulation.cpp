@@ -28,14 +28,19 @@ void Simulation::rebuild() { list_.build(p_, box_, strain); }
 void Simulation::sllod_step(double rate, bool observe) {
   const double dt = params_.dt;
   sllod_kick(p_, 0.5 * dt, rate, false);
-  sllod_drift(p_, box_, dt, rate);
+  const double sum_uxuy = sllod_drift(p_, box_, dt, rate);
   strain += rate * dt;
   time += dt;
   ++step;
   shear_rate = rate;
   maybe_rebuild();
-  ForceRequest req{rate, dt, true, observe};
+  ForceRequest req{rate, dt, true, observe, track_energy};
   sums_ = forces_.compute(p_, list_, box_, params_.contact, req, params_.threads);
+  if (track_energy) {
+    // Power of the shear: rate V (S + S_K), with the half-step velocities the forces saw.
+    shear_work += dt * rate * (-sums_.virial_xy - p_.mass * sum_uxuy);
+    dissipated_energy += sums_.dissipated;
+  }
   sllod_kick(p_, 0.5 * dt, rate, true);
 }
 

@@ -51,6 +51,13 @@ class Simulation {
   double time = 0.0;
   double strain = 0.0;
   double shear_rate = 0.0;  // the rate of the last step (part of the state for SC)
+  // Energy bookkeeping of SLLOD steps (MODEL.md section 3): the work done by the shear,
+  // integral of shear_rate V (S + S_K) dt, and the energy dissipated in the contacts. With the
+  // stored energy H = kinetic + rotational + elastic, W - D - (H - H_0) = 0 up to the
+  // integration error.
+  double shear_work = 0.0;
+  double dissipated_energy = 0.0;
+  bool track_energy = true;
 
   // Checks the state for NaN or overlaps beyond a diameter; throws naming step and particle.
   void check_stability() const;

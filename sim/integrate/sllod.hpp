@@ -28,9 +28,12 @@ inline void sllod_kick(Particles& p, double half_dt, double shear_rate, bool sec
 
 // Drift with the streaming velocity evaluated at the mid-point height; accumulates the
 // peculiar displacement for the neighbour-list criterion and advances the images.
-inline void sllod_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate) {
+// Returns sum u_x u_y of the (half-step) velocities, for the kinetic shear stress.
+inline double sllod_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate) {
   const std::size_t n = p.size();
+  double sum_uxuy = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
+    sum_uxuy += p.ux[i] * p.uy[i];
     const double dxp = dt * p.ux[i], dyp = dt * p.uy[i];
     p.x[i] += dxp + dt * shear_rate * (p.y[i] + 0.5 * dyp);
     p.y[i] += dyp;
@@ -39,6 +42,7 @@ inline void sllod_drift(Particles& p, LeesEdwardsBox& box, double dt, double she
   }
   box.shear_by(shear_rate * dt);
   for (std::size_t i = 0; i < n; ++i) box.wrap(p.x[i], p.y[i]);
+  return sum_uxuy;
 }
 
 }  // namespace granular

@@ -22,6 +22,7 @@ const std::vector<h5md::SeriesSpec>& series_specs() {
       {"temperature", kEnergy},         {"shear_rate", "sqrt(k_n/m)"},
       {"strain", "1"},                  {"kinetic_energy", kEnergy},
       {"rotational_energy", kEnergy},   {"elastic_energy", kEnergy},
+      {"shear_work", kEnergy},          {"dissipated_energy", kEnergy},
   };
   return s;
 }
@@ -30,7 +31,7 @@ std::vector<double> series_row(const Observables& o, const Simulation& sim) {
   return {o.shear_stress,        o.pressure,     o.kinetic_shear_stress, o.kinetic_pressure,
           o.coordination_number, o.coordination_number_nonrattler,       o.temperature,
           sim.shear_rate,        sim.strain,     o.kinetic_energy,       o.rotational_energy,
-          o.elastic_energy};
+          o.elastic_energy,      sim.shear_work, sim.dissipated_energy};
 }
 
 SimulationParams simulation_params(const RunConfig& config, int threads) {
@@ -120,7 +121,9 @@ h5md::Checkpoint make_checkpoint(const Simulation& sim, const std::map<std::stri
               {"box_length", sim.box().length},
               {"mass", p.mass},
               {"list_strain_at_build", saved.strain_at_build},
-              {"list_builds", double(saved.builds)}};
+              {"list_builds", double(saved.builds)},
+              {"shear_work", sim.shear_work},
+              {"dissipated_energy", sim.dissipated_energy}};
   for (const auto& [k, v] : protocol_state) c.scalar["protocol_" + k] = v;
   c.text["format"] = "granular-checkpoint-1";
   return c;
@@ -187,6 +190,8 @@ Simulation restore_checkpoint(const h5md::Checkpoint& c, const RunConfig& config
   sim.time = need_scalar("time");
   sim.strain = need_scalar("strain");
   sim.shear_rate = need_scalar("shear_rate");
+  sim.shear_work = need_scalar("shear_work");
+  sim.dissipated_energy = need_scalar("dissipated_energy");
   protocol_state.clear();
   for (const auto& [k, v] : c.scalar)
     if (k.rfind("protocol_", 0) == 0) protocol_state[k.substr(9)] = v;

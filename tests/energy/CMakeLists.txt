@@ -1,0 +1,3 @@
+add_executable(test_energy_balance test_energy_balance.cpp)
+target_link_libraries(test_energy_balance granular_sim GTest::gtest_main)
+gtest_discover_tests(test_energy_balance PROPERTIES LABELS "physics")

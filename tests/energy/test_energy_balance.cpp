@@ -1,0 +1,74 @@
+// Energy balance of sheared runs: shear work = dissipation + change of stored energy
+// (kinetic + rotational + elastic), MODEL.md sections 2-3.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/config/config.hpp"
+#include "sim/observe/observables.hpp"
+#include "sim/output/state_io.hpp"
+
+using namespace granular;
+
+namespace {
+// Runs `steps` SLLOD steps and returns (W - D - dH) / W.
+double residual(double dt, double mu, std::int64_t steps) {
+  RunConfig c = parse_config("[system]\nN = 400\nphi = 0.83\nseed = 5\n", "test");
+  c.contact.mu = mu;
+  Simulation sim = simulation_from_seed(c);
+  sim.params().dt = dt;
+  auto stored = [&] {
+    sim.refresh_forces(sim.shear_rate, true);
+    Observables o = measure(sim);
+    return o.kinetic_energy + o.rotational_energy + o.elastic_energy;
+  };
+  const double rate = 2e-3;
+  // Warm up so that contacts slide and the dashpots work, then measure.
+  for (std::int64_t s = 0; s < steps / 2; ++s) sim.sllod_step(rate, false);
+  const double w0 = sim.shear_work, d0 = sim.dissipated_energy, h0 = stored();
+  for (std::int64_t s = 0; s < steps; ++s) sim.sllod_step(rate, false);
+  const double h1 = stored();
+  const double w = sim.shear_work - w0, d = sim.dissipated_energy - d0;
+  EXPECT_GT(w, 0.0) << "positive shear must do positive work";
+  EXPECT_GT(d, 0.0) << "contacts must dissipate";
+  return (w - d - (h1 - h0)) / w;
+}
+}  // namespace
+
+// The dashpots see half-step velocities, so the balance closes to first order in dt:
+// measured residuals are about 2.5% (mu = 0) and 0.5% (mu = 1) at dt = 0.05, below the 5%
+// at which a run warns.
+TEST(EnergyBalance, ClosesAtTheDefaultTimeStep) {
+  EXPECT_LT(std::fabs(residual(0.05, 0.0, 8000)), 0.04);
+  EXPECT_LT(std::fabs(residual(0.05, 1.0, 8000)), 0.02);
+}
+
+TEST(EnergyBalance, ResidualIsFirstOrderInDt) {
+  const double r1 = residual(0.05, 0.0, 6000);
+  const double r2 = residual(0.025, 0.0, 12000);
+  const double r3 = residual(0.0125, 0.0, 24000);
+  EXPECT_NEAR(r2 / r1, 0.5, 0.15);
+  EXPECT_NEAR(r3 / r2, 0.5, 0.15);
+}
+
+TEST(EnergyBalance, ClosesExactlyWithoutDashpots) {
+  // Frictionless and undamped: no dissipation at all, only the O(dt^2) Verlet error remains.
+  RunConfig c = parse_config("[system]\nN = 400\nphi = 0.83\nseed = 5\n[contact]\nmu = 0\neta_n = 0\neta_t = 0\n", "test");
+  Simulation sim = simulation_from_seed(c);
+  sim.refresh_forces(0, true);
+  Observables o0 = measure(sim);
+  for (int s = 0; s < 8000; ++s) sim.sllod_step(2e-3, false);
+  sim.refresh_forces(2e-3, true);
+  Observables o1 = measure(sim);
+  const double dh = (o1.kinetic_energy + o1.rotational_energy + o1.elastic_energy) -
+                    (o0.kinetic_energy + o0.rotational_energy + o0.elastic_energy);
+  EXPECT_NEAR(sim.dissipated_energy, 0.0, 1e-12);
+  EXPECT_NEAR((sim.shear_work - dh) / sim.shear_work, 0.0, 1e-3);
+}
+
+TEST(EnergyBalance, BreaksWhenTheTimeStepIsTooLarge) {
+  // dt = 0.2 is beyond the explicit tangential-dashpot limit that the config enforces
+  // (0.0667 with the defaults): the balance must show it.
+  EXPECT_GT(std::fabs(residual(0.2, 1.0, 2000)), 0.05);
+  EXPECT_THROW(parse_config("[integrator]\ndt = 0.2\n", "test"), ConfigError);
+}
