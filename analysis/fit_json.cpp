@@ -146,6 +146,10 @@ json to_json(const FitReport& r) {
   j["macroscopic_friction"] = json::array();
   for (const auto& f : r.friction)
     j["macroscopic_friction"].push_back({{"mu", f.mu}, {"phi", f.phi}, {"branch", name_of(f.branch)}, {"rate", f.rate}, {"S_over_P", est(f.ratio)}});
+  j["macroscopic_friction_solid_level"] = json::array();
+  for (const auto& l : r.friction_solid)
+    j["macroscopic_friction_solid_level"].push_back(
+        {{"mu", l.mu}, {"S_over_P", est(l.mean)}, {"points", l.points}, {"constancy", quality(l.constancy)}});
   j["not_fitted"] = json::array();
   for (const auto& n : r.not_fitted) {
     json e = {{"quantity", n.quantity}, {"reason", n.reason}};

@@ -82,6 +82,11 @@ std::string to_markdown(const FitReport& r, const std::vector<std::string>& figu
     for (const auto& f : r.friction)
       md << fmt::format("| {:g} | {:g} | {} | {:.3g} | {} |\n", f.mu, f.phi, name_of(f.branch), f.rate, fmt_est(f.ratio));
   }
+  if (!r.friction_solid.empty()) {
+    md << "\n## S / P on the jammed solid branch, per mu\n\n| mu | mean S / P | points | chi2 / ndf of a phi-independent S / P |\n|---|---|---|---|\n";
+    for (const auto& l : r.friction_solid)
+      md << fmt::format("| {:g} | {} | {} | {} |\n", l.mu, fmt_est(l.mean), l.points, fmt_quality(l.constancy));
+  }
   if (!r.not_fitted.empty()) {
     md << "\n## Not fitted\n\n";
     for (const auto& n : r.not_fitted)

@@ -67,4 +67,28 @@ std::vector<MacroscopicFriction> macroscopic_friction(const std::vector<FlowCurv
   return out;
 }
 
+std::vector<FrictionLevel> friction_levels(const std::vector<MacroscopicFriction>& values) {
+  std::map<std::pair<double, int>, std::vector<const MacroscopicFriction*>> groups;
+  for (const auto& v : values)
+    if (v.ratio.error > 0) groups[{v.mu, int(v.branch)}].push_back(&v);
+  std::vector<FrictionLevel> out;
+  for (const auto& [key, list] : groups) {
+    double sw = 0, swx = 0;
+    for (const auto* v : list) {
+      const double w = 1.0 / (v->ratio.error * v->ratio.error);
+      sw += w, swx += w * v->ratio.value;
+    }
+    FrictionLevel l;
+    l.mu = key.first, l.branch = list.front()->branch, l.points = int(list.size());
+    l.mean = {swx / sw, 1.0 / std::sqrt(sw)};
+    for (const auto* v : list) {
+      const double r = (v->ratio.value - l.mean.value) / v->ratio.error;
+      l.constancy.chi2 += r * r;
+    }
+    l.constancy.ndf = l.points - 1;
+    out.push_back(l);
+  }
+  return out;
+}
+
 }  // namespace granular::analysis

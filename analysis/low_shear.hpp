@@ -34,4 +34,15 @@ struct MacroscopicFriction {
 // S / P at the smallest rate of every flow curve.
 std::vector<MacroscopicFriction> macroscopic_friction(const std::vector<FlowCurve>& curves);
 
+// The level of S / P per (mu, branch): the weighted mean over phi, and the chi^2 of the
+// hypothesis that S / P does not depend on phi (the paper finds it flat on the solid branch).
+struct FrictionLevel {
+  double mu = 0;
+  Branch branch = Branch::steady;
+  Estimate mean;
+  FitQuality constancy;
+  int points = 0;
+};
+std::vector<FrictionLevel> friction_levels(const std::vector<MacroscopicFriction>& values);
+
 }  // namespace granular::analysis

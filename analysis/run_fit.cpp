@@ -80,6 +80,12 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
 
   r.low_shear = low_shear_limits(runs.points, runs.qs);
   r.friction = macroscopic_friction(r.flow_curves);
+  std::vector<MacroscopicFriction> jammed_solid;
+  for (const auto& f : r.friction)
+    if (f.branch == Branch::solid &&
+        std::any_of(sp.begin(), sp.end(), [&](const SolidPoint& p) { return p.mu == f.mu && p.phi == f.phi; }))
+      jammed_solid.push_back(f);
+  r.friction_solid = friction_levels(jammed_solid);
 
   // The per-mu table, and a reason for every quantity it lacks.
   std::set<double> mus;

@@ -49,6 +49,7 @@ struct FitReport {
   LiquidCollapseFit liquid, liquid_fixed;  // free lambda; lambda = 4
   std::vector<LowShearLimit> low_shear;
   std::vector<MacroscopicFriction> friction;
+  std::vector<FrictionLevel> friction_solid;  // S / P level over the jammed solid-branch points, per mu
   std::vector<PerMuRow> per_mu;
   NotFittedList not_fitted;        // every absent quantity, with its reason
 };

@@ -240,9 +240,13 @@ SolidCollapseFit fit_solid_collapse(std::vector<SolidPoint> points, const SolidC
   for (const auto& p : points) byMu[p.mu].push_back(p);
   Data D;
   for (auto& [mu, list] : byMu) {
-    if (int(list.size()) < o.min_points_per_mu) {
-      const std::string why = fmt::format("{} jammed solid-branch point(s) at mu = {:g}; the collapse needs at least {}",
-                                          list.size(), mu, o.min_points_per_mu);
+    std::vector<double> phis;
+    for (const auto& p : list)
+      if (std::find(phis.begin(), phis.end(), p.phi) == phis.end()) phis.push_back(p.phi);
+    if (int(list.size()) < o.min_points_per_mu || phis.size() < 2) {
+      const std::string why = fmt::format(
+          "{} jammed solid-branch point(s) at {} area fraction(s) at mu = {:g}; the collapse needs at least {} at 2 or more phi",
+          list.size(), phis.size(), mu, o.min_points_per_mu);
       for (const char* q : {"phi_S", "A", "Z_c"}) fit.not_fitted.push_back({q, mu, why});
       continue;
     }

@@ -98,3 +98,18 @@ TEST(MacroscopicFriction, RatioAndPropagatedError) {
   EXPECT_NEAR(f[0].ratio.error, 0.3 * std::sqrt(2.0) * 0.01, 1e-12);
   EXPECT_EQ(f[0].branch, Branch::solid);
 }
+
+TEST(MacroscopicFriction, LevelIsTheWeightedMeanAndFlagsAPhiDependence) {
+  std::vector<MacroscopicFriction> flat, sloped;
+  for (int k = 0; k < 5; ++k) {
+    flat.push_back({2.0, 0.8 + 0.01 * k, 5e-6, Branch::solid, {0.3, 0.003}});
+    sloped.push_back({2.0, 0.8 + 0.01 * k, 5e-6, Branch::solid, {0.3 + 0.03 * k, 0.003}});
+  }
+  auto a = friction_levels(flat);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_NEAR(a[0].mean.value, 0.3, 1e-12);
+  EXPECT_NEAR(a[0].mean.error, 0.003 / std::sqrt(5.0), 1e-12);
+  EXPECT_NEAR(a[0].constancy.chi2, 0.0, 1e-12);
+  EXPECT_EQ(a[0].constancy.ndf, 4);
+  EXPECT_GT(friction_levels(sloped)[0].constancy.reduced_chi2(), 50.0);
+}

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -23,6 +24,7 @@ struct Truth {
   std::vector<double> phi_S = {0.843, 0.780}, A = {1.0, 0.3}, Z_c = {4.0, 3.1};
   std::vector<double> phi_L = {0.848, 0.810}, B_S = {1.0, 0.25}, B_P = {1.0, 0.25};
   double c_S = 0.08, c_P = 0.35, d = 3.0, C_S = 2e-3, C_P = 6e-3;
+  int qs_samples = 8;  // per area fraction
   std::vector<std::vector<double>> sweep_phi = {{0.820, 0.826, 0.832, 0.838, 0.842, 0.847, 0.85, 0.86, 0.87},
                                                 {0.760, 0.770, 0.775, 0.785, 0.79, 0.80, 0.82, 0.84}};
 };
@@ -60,27 +62,72 @@ std::string fmt_name(const char* kind, double mu, double phi, int s) {
   return o.str();
 }
 
-void write_run_set(const std::string& dir, const Truth& t, unsigned seed) {
+// Where the planted runs go: files (as the simulator writes them) or straight into a RunSet.
+struct Sink {
+  std::function<void(const std::string&, const h5md::FileHeader&, const std::vector<synth::SweepRow>&)> sweep;
+  std::function<void(const std::string&, const h5md::FileHeader&, const std::map<std::string, double>&)> summary;
+};
+
+void plant_run_set(const std::string& dir, const Truth& t, unsigned seed, const Sink& out) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (std::size_t m = 0; m < t.mu.size(); ++m) {
     for (double phi : t.sweep_phi[m])
-      synth::write_sweep_run(dir + fmt_name("sweep", t.mu[m], phi, 0), synth::run_header(t.mu[m], phi, "sweep", 5e-4),
+      out.sweep(dir + fmt_name("sweep", t.mu[m], phi, 0), synth::run_header(t.mu[m], phi, "sweep", 5e-4),
                                sweep(t, m, phi, rng));
     for (int k = 0; k < 7; ++k) {
       const double phi = t.phi_C[m] + 0.001 + 0.002 * (k - 3);
       const double F = 0.5 * (1 + std::erf((phi - t.phi_C[m]) / (t.width[m] * M_SQRT2)));
-      for (int s = 0; s < 8; ++s) {
+      for (int s = 0; s < t.qs_samples; ++s) {
         const double S = u(rng) < F ? 2e-5 : 3e-9;
-        synth::write_summary_run(dir + fmt_name("qs", t.mu[m], phi, s), synth::run_header(t.mu[m], phi, "quasistatic", 0, s),
+        out.summary(dir + fmt_name("qs", t.mu[m], phi, s), synth::run_header(t.mu[m], phi, "quasistatic", 0, s),
                                    synth::summary(S, 0.01 * S, 1e-3, 1e-5));
       }
     }
   }
-  synth::write_summary_run(dir + "/sl_2.0_0.800.h5", synth::run_header(2.0, 0.80, "sllod", 5e-6),
+  out.summary(dir + "/sl_2.0_0.800.h5", synth::run_header(2.0, 0.80, "sllod", 5e-6),
                              synth::summary(6e-4, 6e-6, 7e-3, 7e-5));
-  synth::write_summary_run(dir + "/sc_2.0_0.800.h5", synth::run_header(2.0, 0.80, "stress", 0),
+  out.summary(dir + "/sc_2.0_0.800.h5", synth::run_header(2.0, 0.80, "stress", 0),
                              synth::summary(1e-7, 1e-9, 6.9e-3, 7e-5));
+}
+
+Sink file_sink() { return {synth::write_sweep_run, synth::write_summary_run}; }
+
+// The same runs without files, for the tests of analyze() alone.
+RunSet in_memory_run_set(const Truth& t, unsigned seed) {
+  RunSet set;
+  auto point = [](const h5md::FileHeader& h) {
+    StatePoint p;
+    p.mu = h.run_numbers.at("mu"), p.phi = h.run_numbers.at("phi"), p.N = h.run_numbers.at("N");
+    p.rate = h.run_numbers.at("shear_rate");
+    return p;
+  };
+  Sink memory{[&](const std::string& f, const h5md::FileHeader& h, const std::vector<synth::SweepRow>& rows) {
+                for (const auto& r : rows) {
+                  StatePoint p = point(h);
+                  p.method = Method::sweep, p.branch = r.branch == 0 ? Branch::solid : Branch::liquid, p.rate = r.rate;
+                  p.S = {r.S, r.S_err}, p.P = {r.P, r.P_err}, p.Z = {r.Z, r.Z_err}, p.file = f;
+                  set.points.push_back(p);
+                }
+                set.files.push_back(f);
+              },
+              [&](const std::string& f, const h5md::FileHeader& h, const std::map<std::string, double>& m) {
+                const std::string protocol = h.run_strings.at("protocol");
+                if (protocol == "quasistatic") {
+                  QsSample q;
+                  q.mu = h.run_numbers.at("mu"), q.phi = h.run_numbers.at("phi"), q.S = {m.at("S_mean"), m.at("S_err")};
+                  q.P = {m.at("P_mean"), m.at("P_err")}, q.file = f;
+                  set.qs.push_back(q);
+                } else {
+                  StatePoint p = point(h);
+                  p.method = protocol == "sllod" ? Method::sllod : Method::stress;
+                  p.S = {m.at("S_mean"), m.at("S_err")}, p.P = {m.at("P_mean"), m.at("P_err")}, p.file = f;
+                  set.points.push_back(p);
+                }
+                set.files.push_back(f);
+              }};
+  plant_run_set("", t, seed, memory);
+  return set;
 }
 
 double pull(const json& e, double truth) { return std::abs(e["value"].get<double>() - truth) / e["stderr"].get<double>(); }
@@ -93,7 +140,9 @@ class RunFit : public ::testing::Test {
     runs_dir = synth::fresh_dir("fit_runs");
     std::filesystem::create_directories(runs_dir + "/sweep");
     std::filesystem::create_directories(runs_dir + "/qs");
-    write_run_set(runs_dir, Truth{}, 61);
+    Truth t;
+    t.qs_samples = 4;  // fewer files: each atomic commit costs an fsync
+    plant_run_set(runs_dir, t, 61, file_sink());
   }
   static AnalysisOptions options() {
     AnalysisOptions o;
@@ -162,23 +211,27 @@ TEST_F(RunFit, WritesFitJsonWithThePlantedNumbersWithinThreeErrors) {
   EXPECT_EQ(text.str().find("jammed_fraction.png"), std::string::npos);  // absent figures are not linked
 }
 
-TEST_F(RunFit, TieHoldsPhiS0AtPhiC0) {
-  auto o = options();
+TEST(Analyze, TieHoldsPhiS0AtPhiC0) {
+  AnalysisOptions o;
+  o.fit.bootstrap = 0;
   o.tie_phi_S0 = true;
-  auto r = analyze(read_run_set({runs_dir}), o);
+  auto r = analyze(in_memory_run_set(Truth{}, 61), o);
   ASSERT_TRUE(r.per_mu[0].phi_S && r.per_mu[0].phi_C);
   EXPECT_TRUE(r.per_mu[0].phi_S->fixed);
   EXPECT_EQ(r.per_mu[0].phi_S->value, r.per_mu[0].phi_C->value);
 }
 
-TEST_F(RunFit, AHigherThresholdMovesNothingWhenTheGapIsWide) {
-  auto o = options();
+TEST(Analyze, AHigherThresholdMovesNothingWhenTheGapIsWide) {
+  AnalysisOptions o;
+  o.fit.bootstrap = 0;
+  const RunSet runs = in_memory_run_set(Truth{}, 61);
+  auto a = analyze(runs, o);
   o.s_threshold = 1e-6;  // jammed samples carry 2e-5, unjammed 3e-9: the same f either way
-  auto a = analyze(read_run_set({runs_dir}), options());
-  auto b = analyze(read_run_set({runs_dir}), o);
+  auto b = analyze(runs, o);
+  ASSERT_TRUE(a.per_mu[1].phi_C && b.per_mu[1].phi_C);
   EXPECT_EQ(a.per_mu[1].phi_C->value, b.per_mu[1].phi_C->value);
   o.s_threshold = 1e-4;  // above every sample: all below threshold
-  auto c = analyze(read_run_set({runs_dir}), o);
+  auto c = analyze(runs, o);
   EXPECT_FALSE(c.per_mu[1].phi_C);
 }
 
