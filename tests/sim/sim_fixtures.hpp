@@ -73,8 +73,8 @@ inline std::set<IdPair> brute_pairs(const Particles& p, const LeesEdwardsBox& bo
   std::set<IdPair> s;
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::size_t j = i + 1; j < p.size(); ++j) {
-      double dx, dy;
-      int ky;
+      double dx = 0, dy = 0;
+      int ky = 0;
       reference_nearest_image(p.x[i], p.y[i], p.x[j], p.y[j], box.length, box.offset, dx, dy, ky);
       const double rc = p.radius[i] + p.radius[j] + extra;
       if (dx * dx + dy * dy < rc * rc) s.insert(ordered(p.id[i], p.id[j]));

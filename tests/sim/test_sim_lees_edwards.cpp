@@ -1,0 +1,242 @@
+// Lees-Edwards boundaries (MODEL.md section 3): peculiar velocity kept across the boundary,
+// image-independent pair separations, a neighbour list that misses no contact at any offset,
+// and contact history that survives rebuilds and boundary crossings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim_fixtures.hpp"
+
+using namespace granular;
+using namespace granular::testing;
+
+TEST(LeesEdwards, FreeParticleCrossesKeepingItsPeculiarVelocity) {
+  // SLLOD for a free particle: u_x(t) = u_x0 - rate u_y t (the lab velocity u_x + rate y is
+  // constant), u_y constant; through the top it re-enters at the bottom with x -= offset.
+  const double L = 10.0, rate = 0.1, dt = 0.05;
+  for (double uy : {0.6, -0.6}) {
+    const double x0 = 3.0, y0 = uy > 0 ? 9.03 : 1.03, ux0 = 0.03;
+    SimulationParams sp;
+    sp.dt = dt;
+    Simulation sim(make_disks({{x0, y0, ux0, uy}}), make_box(L), sp);
+    int crossings = 0;
+    double y_prev = y0;
+    for (int s = 1; s <= 400; ++s) {
+      sim.sllod_step(rate, false);
+      const Particles& p = sim.particles();
+      const double t = s * dt;
+      EXPECT_NEAR(p.uy[0], uy, 1e-15);
+      EXPECT_NEAR(p.ux[0], ux0 - rate * uy * t, 1e-13) << "step " << s;
+      // Unwrapped free flight, then the Lees-Edwards map into the primary cell.
+      const double yu = y0 + uy * t, xu = x0 + (ux0 + rate * y0) * t;
+      const double k = std::floor(yu / L);
+      const double offset = std::fmod(rate * t * L, L);
+      double x = xu - k * offset;
+      x -= L * std::floor(x / L);
+      EXPECT_NEAR(p.y[0], yu - k * L, 1e-10) << "step " << s;
+      EXPECT_NEAR(std::remainder(p.x[0] - x, L), 0.0, 1e-10) << "step " << s;
+      EXPECT_NEAR(sim.box().offset, offset, 1e-10);
+      if (std::abs(p.y[0] - y_prev) > L / 2) ++crossings;
+      y_prev = p.y[0];
+    }
+    EXPECT_EQ(crossings, 2) << "u_y = " << uy;  // 12 in y over a box of 10: two crossings
+  }
+}
+
+TEST(LeesEdwards, PairSeparationIsTheSameWhicheverImageIsUsed) {
+  const double L = 7.3;
+  SplitMix64 rng{5};
+  for (double strain : {0.0, 0.3, 0.5, 17.25, 0.999}) {
+    LeesEdwardsBox box = make_box(L);
+    box.shear_by(strain);
+    EXPECT_NEAR(box.offset, std::fmod(strain, 1.0) * L, 1e-12);
+    for (int trial = 0; trial < 2000; ++trial) {
+      const double xa = rng.uniform() * L, ya = rng.uniform() * L, xb = rng.uniform() * L, yb = rng.uniform() * L;
+      double dx0 = xa - xb, dy0 = ya - yb;
+      box.minimum_image(dx0, dy0);
+      double rdx = 0, rdy = 0;
+      int ky = 0;
+      reference_nearest_image(xa, ya, xb, yb, L, box.offset, rdx, rdy, ky);
+      // The box's convention (choose the y image, then the x image) is the nearest image for
+      // every pair closer than L/2, which includes every pair within contact or skin range.
+      if (std::hypot(rdx, rdy) < 0.5 * L) {
+        EXPECT_NEAR(dx0, rdx, 1e-12);
+        EXPECT_NEAR(dy0, rdy, 1e-12);
+      }
+      for (int kyi = -1; kyi <= 1; ++kyi)
+        for (int kxi = -2; kxi <= 2; ++kxi) {
+          // Image of b: (x_b + ky offset + kx L, y_b + ky L). The box takes separations of
+          // positions up to one box apart in y (a position just past the edge, before its wrap).
+          if (std::abs(ya - (yb + kyi * L)) >= L) continue;
+          double dx = xa - (xb + kyi * box.offset + kxi * L), dy = ya - (yb + kyi * L);
+          box.minimum_image(dx, dy);
+          EXPECT_NEAR(dx, dx0, 1e-12);
+          EXPECT_NEAR(dy, dy0, 1e-12);
+          // Wrapping the image position gives back b.
+          double xw = xb + kyi * box.offset + kxi * L, yw = yb + kyi * L;
+          box.wrap(xw, yw);
+          EXPECT_NEAR(std::remainder(xw - xb, L), 0.0, 1e-12);
+          EXPECT_NEAR(yw, yb, 1e-12);
+        }
+    }
+  }
+}
+
+class NeighborListCompleteness : public ::testing::TestWithParam<std::tuple<int, double>> {};
+
+TEST_P(NeighborListCompleteness, FindsEveryPairTheBruteForceSearchFinds) {
+  const auto [n, strain] = GetParam();
+  LeesEdwardsBox box;
+  Particles p = random_particles(n, 0.85, 4242 + n, 0.125, box);
+  box.shear_by(strain);  // offset = strain L mod L
+  NeighborList list(0.2, 1.0);
+  list.build(p, box, strain);
+  const auto listed = list_pairs(p, list);
+  const auto within_skin = brute_pairs(p, box, 0.2);
+  const auto contacts = brute_pairs(p, box, 0.0);
+  ASSERT_GT(contacts.size(), static_cast<std::size_t>(n) / 2);
+  EXPECT_EQ(listed.size(), list.pair_count());  // no pair listed twice
+  EXPECT_EQ(listed, within_skin);
+  for (const auto& c : contacts) EXPECT_TRUE(listed.count(c)) << c.first << "-" << c.second;
+}
+
+// N = 24: brute-force path (L < 4 cells); N = 100: 6 cells a side; N = 600: 15 cells.
+INSTANTIATE_TEST_SUITE_P(Strains, NeighborListCompleteness,
+                         ::testing::Combine(::testing::Values(24, 100, 600), ::testing::Values(0.0, 0.3, 0.5, 17.25)));
+
+namespace {
+// Contacts (delta > 0) at the current positions, by the box's minimum image.
+std::set<IdPair> contacts_now(const Particles& p, const LeesEdwardsBox& box) {
+  std::set<IdPair> s;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+      box.minimum_image(dx, dy);
+      const double sigma = p.radius[i] + p.radius[j];
+      if (dx * dx + dy * dy < sigma * sigma) s.insert(ordered(p.id[i], p.id[j]));
+    }
+  return s;
+}
+}  // namespace
+
+TEST(NeighborListUnderShear, SkinCriterionKeepsEveryContactListed) {
+  // Fast shear (rate 0.05, offset moving 0.05 L per unit time) of a relaxed dense state,
+  // then quasi-static affine steps: between rebuilds no contact may be missing from the list.
+  LeesEdwardsBox box;
+  Particles p = random_moving_state(400, 0.85, 31, 0.05, box);
+  SimulationParams sp;
+  sp.contact.mu = 0.5;
+  Simulation sim(p, box, sp);
+  relax_overlaps(sim, 1e-3, 3000);
+  const std::int64_t builds0 = sim.neighbors().builds();
+  for (int s = 0; s < 300; ++s) {
+    sim.sllod_step(0.05, false);
+    const auto listed = list_pairs(sim.particles(), sim.neighbors());
+    for (const auto& c : contacts_now(sim.particles(), sim.box()))
+      ASSERT_TRUE(listed.count(c)) << "step " << s << ": contact " << c.first << "-" << c.second << " not listed";
+  }
+  EXPECT_GT(sim.neighbors().builds() - builds0, 3);
+  EXPECT_LT(sim.neighbors().builds() - builds0, 300);  // and the list is reused between builds
+  for (int s = 0; s < 40; ++s) {
+    sim.affine_strain(0.01);
+    sim.refresh_forces(0.0, false);
+    const auto listed = list_pairs(sim.particles(), sim.neighbors());
+    for (const auto& c : contacts_now(sim.particles(), sim.box()))
+      ASSERT_TRUE(listed.count(c)) << "affine step " << s << ": contact " << c.first << "-" << c.second;
+  }
+}
+
+TEST(ContactHistory, SurvivesAForcedRebuild) {
+  LeesEdwardsBox box;
+  Particles p = random_particles(600, 0.85, 8, 0.125, box);
+  box.shear_by(0.4);
+  NeighborList list(0.2, 1.0);
+  list.build(p, box, 0.4);
+  auto& ut = list.tangential_displacement();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto k = list.start()[i]; k < list.start()[i + 1]; ++k)
+      ut[static_cast<std::size_t>(k)] = planted_ut(p.id[i], p.id[static_cast<std::size_t>(list.partner()[static_cast<std::size_t>(k)])]);
+  // Move everything up by a third of the box (many pairs now straddle the boundary, others
+  // stop straddling it), wrap, rebuild: every slot keeps its pair's u_t.
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.y[i] += box.length / 3;
+    box.wrap(p.x[i], p.y[i]);
+  }
+  list.build(p, box, 0.4);
+  ASSERT_EQ(list.pair_count(), list_pairs(p, list).size());
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto k = list.start()[i]; k < list.start()[i + 1]; ++k) {
+      const auto a = p.id[i], b = p.id[static_cast<std::size_t>(list.partner()[static_cast<std::size_t>(k)])];
+      EXPECT_EQ(list.tangential_displacement()[static_cast<std::size_t>(k)], planted_ut(a, b)) << a << "-" << b;
+      ++checked;
+    }
+  EXPECT_GT(checked, 1000u);
+}
+
+namespace {
+// Two disks brought into a sticking contact by the shear flow itself (relative lab velocity
+// rate * dy), with a common drift u_y so that the pair moves in y; placed at height y_c.
+Simulation sheared_pair(double y_c) {
+  const double L = 12.0;
+  SimulationParams sp;
+  sp.contact.mu = 10.0;
+  sp.dt = 0.02;
+  // i above j by 0.8, behind in x: the flow carries i onto j.
+  std::vector<Disk> d = {{6.0 - 0.75, y_c + 0.4, 0.0, 0.1}, {6.0, y_c - 0.4, 0.0, 0.1}};
+  for (auto& k : d) {
+    if (k.y >= L) k.y -= L;  // straddling: the upper disk enters at the bottom, x -= offset (0)
+    if (k.y < 0) k.y += L;
+  }
+  return Simulation(make_disks(d), make_box(L), sp);
+}
+}  // namespace
+
+TEST(ContactHistory, StickingPairAcrossTheBoundaryEvolvesLikeInTheBulk) {
+  // Peculiar SLLOD dynamics is invariant under translations in y: the same pair in the bulk
+  // and straddling the sheared boundary (and crossing it while in contact) must have the same
+  // u_t, relative separation and peculiar velocities, through forced rebuilds.
+  Simulation bulk = sheared_pair(6.0), edge = sheared_pair(11.9);
+  const double rate = 0.05;
+  int contact_steps = 0, crossings_in_contact = 0;
+  double max_ut = 0;
+  for (int s = 0; s < 6000; ++s) {
+    const double y0_before = edge.particles().y[row_of(edge.particles(), 0)];
+    const double y1_before = edge.particles().y[row_of(edge.particles(), 1)];
+    bulk.sllod_step(rate, true);
+    edge.sllod_step(rate, true);
+    if (s % 7 == 0) {
+      bulk.rebuild();
+      edge.rebuild();
+    }
+    ASSERT_EQ(bulk.last_sums().contacts, edge.last_sums().contacts) << "step " << s;
+    const Particles &pb = bulk.particles(), &pe = edge.particles();
+    const std::size_t b0 = row_of(pb, 0), b1 = row_of(pb, 1), e0 = row_of(pe, 0), e1 = row_of(pe, 1);
+    if (edge.last_sums().contacts > 0) {
+      ++contact_steps;
+      if (std::abs(pe.y[e0] - y0_before) > 6.0 || std::abs(pe.y[e1] - y1_before) > 6.0) ++crossings_in_contact;
+    }
+    double dxb = pb.x[b0] - pb.x[b1], dyb = pb.y[b0] - pb.y[b1];
+    bulk.box().minimum_image(dxb, dyb);
+    double dxe = pe.x[e0] - pe.x[e1], dye = pe.y[e0] - pe.y[e1];
+    edge.box().minimum_image(dxe, dye);
+    EXPECT_NEAR(dxb, dxe, 1e-9) << "step " << s;
+    EXPECT_NEAR(dyb, dye, 1e-9) << "step " << s;
+    for (auto [b, e] : {std::pair{b0, e0}, std::pair{b1, e1}}) {
+      EXPECT_NEAR(pb.ux[b], pe.ux[e], 1e-9) << "step " << s;
+      EXPECT_NEAR(pb.uy[b], pe.uy[e], 1e-9) << "step " << s;
+      EXPECT_NEAR(pb.omega[b], pe.omega[e], 1e-9) << "step " << s;
+    }
+    const auto& utb = bulk.neighbors().tangential_displacement();
+    const auto& ute = edge.neighbors().tangential_displacement();
+    if (utb.size() == 1 && ute.size() == 1) {
+      EXPECT_NEAR(utb[0], ute[0], 1e-9) << "step " << s;
+      max_ut = std::max(max_ut, std::abs(ute[0]));
+    }
+    if (contact_steps > 0 && edge.last_sums().contacts == 0) break;
+  }
+  std::printf("contact steps %d, crossings in contact %d, max u_t %g\n", contact_steps, crossings_in_contact, max_ut);
+  EXPECT_GT(contact_steps, 50);
+  EXPECT_GE(crossings_in_contact, 1);  // a disk crossed the boundary while in contact
+  EXPECT_GT(max_ut, 1e-3);             // and the contact carried a real history
+}
