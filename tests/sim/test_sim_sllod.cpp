@@ -1,0 +1,100 @@
+// SLLOD with Lees-Edwards boundaries (paper Eqs. 3-4, MODEL.md section 3): a dilute
+// frictionless gas keeps a zero mean peculiar velocity in every y-slab (the lab profile is
+// the imposed shear_rate * y), and a dense packing under positive shear has S > 0, P > 0.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+#include "sim/observe/observables.hpp"
+#include "sim_fixtures.hpp"
+
+using namespace granular;
+using namespace granular::testing;
+
+TEST(Sllod, DiluteGasDevelopsNoSpuriousVelocityProfile) {
+  LeesEdwardsBox box;
+  Particles p0 = random_particles(2000, 0.05, 3, 0.125, box);
+  SimulationParams sp;
+  sp.contact.mu = 0.0;
+  Simulation sim(p0, box, sp);
+  relax_overlaps(sim, 1e-8, 5000);
+  Particles& p = sim.particles();
+  SplitMix64 rng{17};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.ux[i] = 0.05 * (2 * rng.uniform() - 1);
+    p.uy[i] = 0.05 * (2 * rng.uniform() - 1);
+  }
+  const double mux = std::accumulate(p.ux.begin(), p.ux.end(), 0.0) / double(p.size());
+  const double muy = std::accumulate(p.uy.begin(), p.uy.end(), 0.0) / double(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) p.ux[i] -= mux, p.uy[i] -= muy;
+
+  const double rate = 0.01, L = sim.box().length;
+  constexpr int kSlabs = 8;
+  std::vector<double> peculiar(kSlabs, 0.0), lab(kSlabs, 0.0), count(kSlabs, 0.0);
+  std::int64_t collisions = 0;
+  for (int s = 0; s < 2000; ++s) {  // strain 1
+    sim.sllod_step(rate, true);
+    collisions += sim.last_sums().contacts;
+    if (s % 10 != 0) continue;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const int k = std::min(kSlabs - 1, static_cast<int>(p.y[i] / L * kSlabs));
+      peculiar[k] += p.ux[i];
+      lab[k] += p.ux[i] + rate * p.y[i];
+      count[k] += 1;
+    }
+  }
+  EXPECT_GT(collisions, 0);  // a few collisions happen
+  // The total peculiar momentum stays zero (d/dt sum u_x = -rate sum u_y = 0).
+  EXPECT_NEAR(std::accumulate(p.ux.begin(), p.ux.end(), 0.0), 0.0, 1e-11);
+  EXPECT_NEAR(std::accumulate(p.uy.begin(), p.uy.end(), 0.0), 0.0, 1e-11);
+  // Per slab: mean peculiar velocity ~ 0 on the scale of the profile step rate L / slabs.
+  double sy = 0, sv = 0, syy = 0, syv = 0;
+  for (int k = 0; k < kSlabs; ++k) {
+    const double u = peculiar[k] / count[k], v = lab[k] / count[k], y = (k + 0.5) * L / kSlabs;
+    EXPECT_LT(std::abs(u), 0.1 * rate * L / kSlabs) << "slab " << k;
+    sy += y, sv += v, syy += y * y, syv += y * v;
+  }
+  // The lab-frame profile is the imposed one: slope rate, through rate * y.
+  const double slope = (kSlabs * syv - sy * sv) / (kSlabs * syy - sy * sy);
+  EXPECT_NEAR(slope, rate, 0.03 * rate);
+}
+
+TEST(Sllod, DenseShearGivesPositiveShearStressAndPressure) {
+  LeesEdwardsBox box;
+  Particles p0 = random_particles(400, 0.85, 21, 0.125, box);
+  SimulationParams sp;
+  sp.contact.mu = 1.0;
+  Simulation sim(p0, box, sp);
+  relax_overlaps(sim, 1e-6, 20000);
+  const double rate = 1e-3;
+  for (int s = 0; s < 2000; ++s) sim.sllod_step(rate, false);  // warm-up, strain 0.1
+  double S = 0, P = 0, Z = 0;
+  int samples = 0;
+  for (int s = 0; s < 4000; ++s) {  // strain 0.2
+    const bool observe = s % 20 == 0;
+    sim.sllod_step(rate, observe);
+    if (!observe) continue;
+    const Observables o = measure(sim);
+    S += o.shear_stress;
+    P += o.pressure;
+    Z += o.coordination_number;
+    ++samples;
+  }
+  S /= samples, P /= samples, Z /= samples;
+  std::printf("phi 0.85, mu 1, rate 1e-3, N 400: S = %.4g, P = %.4g, S/P = %.3f, Z = %.3f\n", S, P, S / P, Z);
+  EXPECT_GT(P, 1e-3);
+  EXPECT_GT(S, 1e-4);
+  EXPECT_LT(S / P, 1.0);  // macroscopic friction below the microscopic one
+  EXPECT_GT(Z, 3.0);      // above frictional isostaticity: a jammed, sheared solid
+  // Reversing the shear reverses the sign of S (after the memory of the forward shear is gone).
+  for (int s = 0; s < 6000; ++s) sim.sllod_step(-rate, false);
+  double Sr = 0;
+  samples = 0;
+  for (int s = 0; s < 4000; ++s) {
+    const bool observe = s % 20 == 0;
+    sim.sllod_step(-rate, observe);
+    if (observe) Sr += measure(sim).shear_stress, ++samples;
+  }
+  EXPECT_LT(Sr / samples, -1e-4);
+}
