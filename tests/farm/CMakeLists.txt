@@ -5,18 +5,8 @@ target_link_libraries(farm_unit_tests PRIVATE granular_farm GTest::gtest_main)
 target_compile_definitions(farm_unit_tests PRIVATE FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(farm_unit_tests PROPERTIES LABELS "unit;farm")
 
-# The end-to-end tests run `granular sweep`: the real binary once cli/ builds cmd_sweep.cpp,
-# until then a test build of the same subcommands.
-get_target_property(farm_cli_sources granular SOURCES)
-if("cmd_sweep.cpp" IN_LIST farm_cli_sources)
-  set(farm_exe granular)
-else()
-  add_executable(granular_farm_cli farm_cli_main.cpp ${CMAKE_SOURCE_DIR}/cli/cmd_run.cpp
-    ${CMAKE_SOURCE_DIR}/cli/cmd_plan.cpp ${CMAKE_SOURCE_DIR}/cli/cmd_sweep.cpp)
-  target_include_directories(granular_farm_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli)
-  target_link_libraries(granular_farm_cli PRIVATE granular_farm CLI11::CLI11)
-  set(farm_exe granular_farm_cli)
-endif()
+# The end-to-end tests run the real `granular sweep` (cli/ builds it with granular_farm).
+set(farm_exe granular)
 find_program(FARM_MPIRUN NAMES mpirun mpiexec)
 add_executable(farm_sweep_tests sweep_test.cpp)
 add_dependencies(farm_sweep_tests ${farm_exe})

@@ -30,13 +30,16 @@ namespace {
 const std::string kExe = FARM_GRANULAR_EXE;
 
 // A fresh folder with a tiny base config: 64 disks, a few hundred SL steps.
-fs::path fresh(const std::string& name) {
+// snapshot: steps between snapshots (0: first and last frame only; every commit copies the
+// file, so long runs keep it small).
+fs::path fresh(const std::string& name, int snapshot = 100) {
   const fs::path d = fs::path(FARM_TEST_DIR) / name;
   fs::remove_all(d);
   fs::create_directories(d);
   std::ofstream(d / "base.toml") << "[system]\nN = 64\nphi = 0.84\nseed = 5\n"
                                     "[protocol]\nkind = \"sllod\"\nshear_rate = 1e-3\nsteps = 300\nwarmup_strain = 0\n"
-                                    "[output]\nseries_interval = 20\nsnapshot_interval = 100\ncheckpoint_interval = 2000\n";
+                                    "[output]\nseries_interval = 20\ncheckpoint_interval = 2000\nsnapshot_interval = "
+                                 << snapshot << "\n";
   return d;
 }
 
@@ -155,9 +158,9 @@ TEST(Sweep, MpiFarmOfSixRunsEqualsTheSerialRuns) {
 }
 
 TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
-  const fs::path d = fresh("kill_and_resume");
+  const fs::path d = fresh("kill_and_resume", 0);
   // One long run (started first) and three short ones that finish while it runs.
-  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 400, 150000]\n";
+  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 400, 100000]\n";
   const farm::Plan plan = farm::load_plan((d / "plan.toml").string());
   const std::string long_run = plan.runs[3].name;
   const fs::path out = d / "out";
