@@ -112,7 +112,8 @@ json to_json(const FitReport& r) {
 
   j["fits"]["jammed_fraction"] = json::array();
   for (const auto& f : r.jammed) {
-    json e = {{"mu", f.mu}, {"method", f.method}, {"quality", quality(f.quality)}, {"points", json::array()}};
+    json e = {{"mu", f.mu}, {"points", json::array()}};
+    if (f.phi_C) e["method"] = f.method, e["quality"] = quality(f.quality);
     put(e, "phi_C", f.phi_C);
     put(e, "width", f.width);
     for (const auto& p : f.points)

@@ -11,6 +11,7 @@ namespace {
 
 std::string fmt_est(const std::optional<Estimate>& e) {
   if (!e) return "—";
+  if (e->fixed && e->error > 0) return fmt::format("{:.5g} ± {:.2g} (held)", e->value, e->error);  // tied phi_S(0)
   if (e->fixed) return fmt::format("{:.4g} (fixed)", e->value);
   std::string s = fmt::format("{:.5g} ± {:.2g}", e->value, e->error);
   if (e->bootstrap_error) s += fmt::format(" [bs {:.2g}]", *e->bootstrap_error);

@@ -48,7 +48,7 @@ void register_fit(CLI::App& app) {
       for (const auto& [file, why] : r.skipped) fmt::print("  skipped {}: {}\n", file, why);
       for (const auto& m : r.per_mu) {
         auto show = [](const std::optional<Estimate>& e) {
-          return e ? fmt::format("{:.4f}({:.0f})", e->value, e->fixed ? 0.0 : 1e4 * e->error) : std::string("-");
+          return e ? fmt::format("{:.4f}({:.0f}){}", e->value, 1e4 * e->error, e->fixed ? " held" : "") : std::string("-");
         };
         fmt::print("  mu = {:g}: phi_C {}  phi_S {}  phi_L {}\n", m.mu, show(m.phi_C), show(m.phi_S), show(m.phi_L));
       }
