@@ -65,6 +65,7 @@ std::vector<KeySpec> make_keys() {
       real("protocol", "strain", "1.0", 0, 1e7, false, false, "", "total strain to run (SL, QS, SC)"),
       integer("protocol", "steps", 0, 0, 9.2e18, "", "if > 0: run this many steps instead of `strain` (also for shear_rate = 0)"),
       real("protocol", "warmup_strain", "0.2", 0, 1e7, false, false, "", "strain at the start not used for averages"),
+      integer("protocol", "warmup_steps", 0, 0, 9.2e18, "steps", "SC: steps at the start not used for averages (with warmup_strain when run by strain)"),
       real("protocol", "strain_step", "1e-6", 0, 1, true, false, "", "QS: affine strain per step"),
       real("protocol", "energy_threshold", "1e-7", 0, kInf, true, false, "k_n sigma_0^2", "QS: relax until kinetic energy per particle < this"),
       text("protocol", "relax", "damped", {"damped", "fire"}, "QS: relaxation by the paper's damped dynamics or by FIRE"),
@@ -119,6 +120,7 @@ RunConfig from_table(const toml::table& t) {
   p.strain = r("protocol", "strain");
   p.steps = i("protocol", "steps");
   p.warmup_strain = r("protocol", "warmup_strain");
+  p.warmup_steps = i("protocol", "warmup_steps");
   p.strain_step = r("protocol", "strain_step");
   p.energy_threshold = r("protocol", "energy_threshold");
   p.relax = str("protocol", "relax");

@@ -54,6 +54,7 @@ struct RunConfig {
     double shear_rate = 1e-4, strain = 1.0;
     std::int64_t steps = 0;
     double warmup_strain = 0.2;
+    std::int64_t warmup_steps = 0;
     double strain_step = 1e-6, energy_threshold = 1e-7;
     std::string relax = "damped";
     std::int64_t relax_max_steps = 1000000;

@@ -75,6 +75,7 @@ bool RunDriver::prepare() {
       rows_.push_back(std::move(row));
     }
     last_frame_step_ = r->frame_count() ? r->frame(-1).step : -1;
+    frame_count_ = r->frame_count();
     r.reset();
     writer_ = std::make_unique<h5md::Writer>(out);
     resumed_ = true;
@@ -109,6 +110,7 @@ void RunDriver::commit_checkpoint(bool with_frame) {
   if (with_frame && last_frame_step_ != sim_->step) {
     writer_->add_frame(make_frame(*sim_));
     last_frame_step_ = sim_->step;
+    ++frame_count_;
   }
   writer_->set_checkpoint(make_checkpoint(*sim_, protocol_state));
   writer_->commit();

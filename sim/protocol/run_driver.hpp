@@ -57,6 +57,11 @@ class RunDriver {
   bool end_of_step();
   // Commits a snapshot plus checkpoint now (e.g. at the end of each sweep rate).
   void snapshot_now();
+  // Frames in the file so far (committed or buffered) and the step of the last one: the
+  // sweep records which frame closes each rate's window.
+  std::size_t frame_count() const { return frame_count_; }
+  std::int64_t last_frame_step() const { return last_frame_step_; }
+  const RunOptions& options() const { return options_; }
   void set_progress(double done_fraction, const std::string& label);
 
   // Mean and block-averaged errors of S, P, Z, T over rows with strain >= from_strain
@@ -84,6 +89,7 @@ class RunDriver {
   std::vector<Row> rows_;
   bool resumed_ = false;
   std::int64_t last_frame_step_ = -1;
+  std::size_t frame_count_ = 0;
   std::int64_t start_step_ = 0;
   std::chrono::steady_clock::time_point start_time_, last_progress_;
   double progress_fraction_ = 0;

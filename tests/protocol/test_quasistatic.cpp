@@ -1,0 +1,75 @@
+// QS (MODEL.md section 4.2): a jammed frictionless packing has a finite yield stress that
+// does not depend on the strain step; below jamming the relaxed stress stays under S_th.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "protocol_test_util.hpp"
+
+namespace granular {
+namespace {
+
+RunConfig qs_config(double phi, double strain_step, double strain, double warmup, const std::string& relax = "damped") {
+  return parse_config(R"(
+[system]
+N = 256
+seed = 3
+[contact]
+mu = 0.0
+[protocol]
+kind = "quasistatic"
+[output]
+series_interval = 10
+)",
+                      "qs test",
+                      {"system.phi=" + std::to_string(phi), "protocol.strain_step=" + std::to_string(strain_step),
+                       "protocol.strain=" + std::to_string(strain), "protocol.warmup_strain=" + std::to_string(warmup),
+                       "protocol.relax=" + relax});
+}
+
+// phi = 0.87 is well above frictionless jamming (phi_J ~ 0.84 for this mixture): the
+// packing yields at a finite S. Halving the strain step must give the same S within the
+// combined block-averaging error (3 sigma) and 30 %: the stress is a property of the packing,
+// not of the step. Measured here: S = 1.01e-3 +- 1.4e-4 (2e-4) and 0.99e-3 +- 1.5e-4 (1e-4).
+TEST(QuasistaticSlow, JammedYieldStressIndependentOfStrainStep) {
+  const std::string a = test::temp_path("qs_jammed_2e-4.h5"), b = test::temp_path("qs_jammed_1e-4.h5");
+  ASSERT_EQ(test::run_config(qs_config(0.87, 2e-4, 0.4, 0.1), a), 0);
+  ASSERT_EQ(test::run_config(qs_config(0.87, 1e-4, 0.4, 0.1), b), 0);
+  const double sa = test::summary(a, "S_mean"), ea = test::summary(a, "S_err");
+  const double sb = test::summary(b, "S_mean"), eb = test::summary(b, "S_err");
+  // Finite: far above the jamming threshold S_th = 1e-7 and resolved from zero.
+  EXPECT_GT(sa, 1e3 * 1e-7);
+  EXPECT_GT(sa, 4 * ea);
+  EXPECT_GT(sb, 4 * eb);
+  EXPECT_LT(std::fabs(sa - sb), 3 * std::hypot(ea, eb));
+  EXPECT_LT(std::fabs(sa - sb), 0.3 * 0.5 * (sa + sb));
+  // Every strain step was relaxed below E_th, and the strain is the sum of the steps.
+  EXPECT_EQ(test::summary(a, "relax_unconverged"), 0.0);
+  EXPECT_EQ(test::summary(a, "strain_steps"), 2000.0);
+  h5md::Reader r(a);
+  EXPECT_NEAR(r.frame(-1).strain, 0.4, 1e-9);
+  // The Lees-Edwards offset moved with the strain: offset = strain L mod L.
+  const double L = r.box_length();
+  EXPECT_NEAR(r.frame(-1).lees_edwards_offset, std::fmod(0.4 * L, L), 1e-9);
+}
+
+// phi = 0.70 is far below jamming: after each relaxed step of the paper's size (1e-6) the
+// grains carry no stress: S < S_th = 1e-7 at every recorded step after the warmup.
+TEST(Quasistatic, BelowJammingStressUnderThreshold) {
+  const std::string path = test::temp_path("qs_dilute.h5");
+  ASSERT_EQ(test::run_config(qs_config(0.70, 1e-6, 0.01, 0.002), path), 0);
+  EXPECT_LT(std::fabs(test::summary(path, "S_mean")), 1e-7);
+  h5md::Reader r(path);
+  const auto S = r.series("shear_stress").value;
+  const auto g = r.series("strain").value;
+  ASSERT_GT(S.size(), 500u);
+  for (std::size_t k = 0; k < S.size(); ++k)
+    if (g[k] >= 0.002) {
+      EXPECT_LT(std::fabs(S[k]), 1e-7) << "at strain " << g[k];
+    }
+  // The QS series is recorded at zero shear rate.
+  for (double rate : r.series("shear_rate").value) EXPECT_EQ(rate, 0.0);
+}
+
+}  // namespace
+}  // namespace granular

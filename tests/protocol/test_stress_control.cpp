@@ -1,0 +1,62 @@
+// SC (MODEL.md section 4.3): d(rate)/dt = (S0 - S)/Q drives the shear rate to the value at
+// which the flow carries S0; in the steady state the time mean of S is S0.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "protocol_test_util.hpp"
+
+namespace granular {
+namespace {
+
+// Frictionless grains at phi = 0.80 (below jamming): S0 = 1e-4 is reached at a finite rate
+// (about 2.3e-3 here), away from the initial 1e-3. Q = 100 makes the controller time
+// Q rate / (2 S0) ~ 1e3 comparable to the flow's own response, so it settles within 1e5 steps.
+TEST(StressControl, ConvergesToSteadyRateWithMeanStressAtTarget) {
+  const std::string path = test::temp_path("sc.h5");
+  const RunConfig c = parse_config(R"(
+[system]
+N = 128
+phi = 0.80
+seed = 5
+[contact]
+mu = 0.0
+[protocol]
+kind = "stress"
+steps = 200000
+warmup_steps = 100000
+target_stress = 1e-4
+Q = 100
+initial_shear_rate = 1e-3
+[output]
+series_interval = 100
+)",
+                                   "sc test");
+  ASSERT_EQ(test::run_config(c, path), 0);
+  const double S = test::summary(path, "S_mean"), S_err = test::summary(path, "S_err");
+  ASSERT_GT(S_err, 0.0);
+  EXPECT_LT(std::fabs(S - 1e-4), 3 * S_err) << "S = " << S << " +- " << S_err;
+  EXPECT_LT(S_err, 0.2e-4);  // the test resolves S0
+  // Steady rate: the means of the two halves of the window agree within 6 % (about 3 sigma
+  // of the half means for this N; a drifting rate moves by far more), and the rate
+  // moved away from its initial value (the control acted).
+  h5md::Reader r(path);
+  const auto rate = r.series("shear_rate");
+  double a = 0, b = 0;
+  std::size_t na = 0, nb = 0;
+  for (std::size_t k = 0; k < rate.value.size(); ++k) {
+    if (rate.step[k] < 100000) continue;
+    if (rate.step[k] < 150000) a += rate.value[k], ++na;
+    else b += rate.value[k], ++nb;
+  }
+  ASSERT_GT(na, 100u);
+  ASSERT_GT(nb, 100u);
+  a /= double(na);
+  b /= double(nb);
+  EXPECT_NEAR(a, b, 0.06 * a);
+  EXPECT_GT(a, 1.3e-3);
+  EXPECT_NEAR(test::summary(path, "shear_rate_mean"), 0.5 * (a + b), 0.01 * a);
+}
+
+}  // namespace
+}  // namespace granular
