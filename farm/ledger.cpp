@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <csignal>
+
 #include <algorithm>
 #include <filesystem>
 #include <fmt/format.h>
@@ -32,6 +34,9 @@ Ledger::Ledger(const Plan& plan, std::string dir, const std::string& mode, int w
   manifest_ = make_manifest(plan, costs_, read_manifest(dir_));
   for (const auto& run : plan.runs) {
     auto& e = entry(run.index);
+    // An attempt without an end lost its coordinator (a killed rank 0 or sweep process).
+    for (auto& a : e["attempts"])
+      if (!a.contains("end")) a["lost"] = true;
     const FileState fsx = file_state(output_path(run.index), run.config);
     if (fsx == FileState::complete) {
       e["state"] = "done";
@@ -89,7 +94,9 @@ void Ledger::finished(std::size_t run, const Outcome& outcome) {
   }
   std::string state = "failed";
   if (outcome.exit_status == 0 && fsx == FileState::complete) state = "done";
-  else if (outcome.exit_status == kExitInterrupted) state = "interrupted";
+  // A run signalled before it installed its handlers dies of the signal it would have obeyed.
+  else if (outcome.exit_status == kExitInterrupted || outcome.signal == SIGTERM || outcome.signal == SIGINT)
+    state = "interrupted";
   e["state"] = state;
   if (state == "done") ++done_;
   if (state == "failed") ++failed_;

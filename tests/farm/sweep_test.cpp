@@ -221,6 +221,63 @@ TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
   expect_same_run((out / plan.runs[3].file()).string(), (d / "serial_long.h5").string());
 }
 
+TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
+  const std::string mpirun = FARM_MPIRUN;
+  if (mpirun.empty()) GTEST_SKIP() << "built without MPI";
+  const fs::path d = fresh("mpi_rank_killed", 0);
+  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 60000]\n";
+  const farm::Plan plan = farm::load_plan((d / "plan.toml").string());
+  const farm::PlanRun& long_run = plan.runs[2];
+  const fs::path out = d / "out";
+  setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::vector<std::string> sweep = {mpirun, "--oversubscribe", "-n", "3", kExe, "sweep",
+                                          (d / "plan.toml").string(), "-o", out.string()};
+  const pid_t job = spawn(sweep, d / "mpirun1.log");
+  // The rank running the long run: the parent of the run's process, once the short runs
+  // are done and the long one has committed its first checkpoint.
+  pid_t rank = 0;
+  for (int i = 0; i < 3000 && rank == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (!fs::exists(out / "sweep.json")) continue;
+    const json m = manifest(out);
+    if (entry(m, plan.runs[0].name)["state"] != "done" || entry(m, plan.runs[1].name)["state"] != "done") continue;
+    const json& e = entry(m, long_run.name);
+    if (e["state"] != "running" || !fs::exists(out / long_run.file())) continue;
+    std::ifstream stat(fmt::format("/proc/{}/stat", e["attempts"].back()["pid"].get<long>()));
+    std::string pid, comm, st;
+    stat >> pid >> comm >> st >> rank;
+  }
+  ASSERT_GT(rank, 0) << slurp(d / "mpirun1.log");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_EQ(kill(rank, SIGKILL), 0);
+  EXPECT_NE(wait_for(job), 0);  // the launcher ends the job
+  std::map<std::string, fs::file_time_type> mtimes;
+  for (std::size_t k = 0; k < 2; ++k) mtimes[plan.runs[k].name] = fs::last_write_time(out / plan.runs[k].file());
+  {
+    // The run of the dead rank got SIGTERM through its parent-death signal: a checkpoint.
+    const h5md::Reader partial((out / long_run.file()).string());
+    ASSERT_TRUE(partial.has_checkpoint());
+    EXPECT_EQ(partial.attrs("summary").count("completed"), 0u);
+    EXPECT_NE(slurp(out / "logs" / (long_run.name + ".log")).find("checkpoint written"), std::string::npos);
+  }
+  ASSERT_EQ(run(sweep, d / "mpirun2.log"), 0) << slurp(d / "mpirun2.log");
+  const json m = manifest(out);
+  EXPECT_EQ(m["invocations"][1]["runs_to_do"], 1);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(entry(m, plan.runs[k].name)["attempts"].size(), 1u);
+    EXPECT_EQ(fs::last_write_time(out / plan.runs[k].file()), mtimes[plan.runs[k].name]);
+  }
+  const json& e = entry(m, long_run.name);
+  EXPECT_EQ(e["state"], "done");
+  ASSERT_EQ(e["attempts"].size(), 2u);
+  EXPECT_TRUE(e["attempts"][0]["lost"].get<bool>());  // its coordinator died with the job
+  EXPECT_TRUE(e["attempts"][1]["resumed"].get<bool>());
+  const h5md::Reader done((out / long_run.file()).string());
+  EXPECT_EQ(done.attrs("summary").at("completed"), 1.0);
+  EXPECT_EQ(done.frame(-1).step, 60000);
+}
+
 TEST(Sweep, MalformedPlanIsRejectedBeforeAnythingRuns) {
   const fs::path d = fresh("malformed");
   const std::map<std::string, std::string> bad = {
