@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -60,11 +61,24 @@ void append_element(const Location& parent, const std::string& name, std::int64_
   g.append("value", value, 1, row_size);
 }
 
-void fsync_path(const std::string& path, bool directory) {
+bool fsync_path(const std::string& path, bool directory) {
   int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  if (fd < 0) return;
-  ::fsync(fd);
+  if (fd < 0) return false;
+  const bool ok = ::fsync(fd) == 0;
   ::close(fd);
+  return ok;
+}
+
+// Length along the first axis; a scalar or missing dataset is an error naming it.
+hsize_t rows_of(const Location& g, const std::string& name) {
+  const auto s = g.shape(name);
+  if (s.empty()) throw Error(g.file(), g.child_path(name), "expected an array, found a scalar");
+  return s[0];
+}
+
+// Length of the "file: object: " prefix of an Error's message.
+std::size_t prefix_length(const Error& e) {
+  return e.file().size() + (e.object().empty() ? 0 : 2 + e.object().size()) + 2;
 }
 
 }  // namespace
@@ -156,15 +170,19 @@ void Writer::create_layout(const Location& root) const {
 void Writer::commit() {
   const std::string tmp = path_ + ".tmp";
   std::error_code ec;
-  if (header_) {
-    fs::remove(tmp, ec);
-    Location root = h5::open_file(tmp, h5::Mode::create);
-    create_layout(root);
-  } else {
-    fs::copy_file(path_, tmp, fs::copy_options::overwrite_existing, ec);
-    if (ec) throw Error(path_, "", "cannot copy to " + tmp + " for an atomic commit: " + ec.message());
-  }
+  // Whatever fails below (disk full, file size limit, unwritable directory), PATH keeps its
+  // last commit and the partial PATH.tmp is removed.
+  errno = 0;
   try {
+    if (header_) {
+      fs::remove(tmp, ec);
+      Location root = h5::open_file(tmp, h5::Mode::create);
+      create_layout(root);
+      if (H5Fflush(root.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(tmp, "", "cannot write (disk full?)");
+    } else {
+      fs::copy_file(path_, tmp, fs::copy_options::overwrite_existing, ec);
+      if (ec) throw Error(path_, "", "cannot copy to " + tmp + " for an atomic commit: " + ec.message());
+    }
     Location root = h5::open_file(tmp, h5::Mode::read_write);
     if (!series_step_.empty()) {
       Location obs = root.group("observables");
@@ -181,7 +199,7 @@ void Writer::commit() {
     if (!frames_.empty()) {
       Location all = root.group(kParticles);
       Location le = root.group(kLeesEdwards);
-      const hsize_t n = all.shape("id").at(0);
+      const hsize_t n = rows_of(all, "id");
       for (const Frame& f : frames_) {
         if (f.size() != n || f.position.size() != 2 * n || f.velocity.size() != 2 * n)
           throw Error(path_, "particles/all", "frame has the wrong particle count");
@@ -219,11 +237,22 @@ void Writer::commit() {
       for (const auto& [k, v] : a.second) g.attr(k, v);
     }
     if (H5Fflush(root.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(tmp, "", "cannot flush (disk full?)");
+    root = Location(tmp, "/", h5::Handle());  // closes the file before it is checked
+    // Only a file that reads back is renamed over the last commit.
+    Reader check(tmp);
+    if (!fsync_path(tmp, false)) throw Error(tmp, "", "cannot sync to disk");
+  } catch (const Error& e) {
+    const int err = errno;  // the system's reason, from the write() inside HDF5
+    fs::remove(tmp, ec);
+    const bool disk = err == ENOSPC || err == EFBIG || err == EDQUOT || err == EACCES || err == EROFS || err == EIO;
+    const std::string what = e.what();
+    if (disk && what.find(std::strerror(err)) == std::string::npos)
+      throw Error(e.file(), e.object(), what.substr(std::min(what.size(), prefix_length(e))) + ": " + std::strerror(err));
+    throw;
   } catch (...) {
     fs::remove(tmp, ec);
     throw;
   }
-  fsync_path(tmp, false);
   if (std::rename(tmp.c_str(), path_.c_str()) != 0) {
     std::string why = std::strerror(errno);
     fs::remove(tmp, ec);
@@ -245,6 +274,19 @@ void Writer::commit() {
 
 Reader::Reader(const std::string& path) : path_(path), root_(h5::open_file(path, h5::Mode::read)) {
   if (!root_.exists("h5md")) throw Error(path_, "/h5md", "not an H5MD file (group missing)");
+  {
+    // H5MD 1.x only: another major version may lay the file out differently.
+    Location meta = root_.group("h5md");
+    if (!meta.has_attr("version")) throw Error(path_, "/h5md@version", "attribute missing (not an H5MD file?)");
+    h5::Handle a(H5Aopen(meta.id(), "version", H5P_DEFAULT), H5Aclose);
+    h5::Handle sp(H5Aget_space(a.get()), H5Sclose);
+    int v[2] = {0, 0};
+    if (H5Sget_simple_extent_npoints(sp.get()) != 2 || H5Aread(a.get(), H5T_NATIVE_INT, v) < 0)
+      throw Error(path_, "/h5md@version", "expected two integers [major, minor]");
+    if (v[0] != 1)
+      throw Error(path_, "/h5md@version", "H5MD version " + std::to_string(v[0]) + "." + std::to_string(v[1]) +
+                                              " is not supported (this reader knows 1.x)");
+  }
   if (!root_.exists(kParticles)) throw Error(path_, std::string("/") + kParticles, "group missing");
   Location all = root_.group(kParticles);
   std::vector<hsize_t> shape;
@@ -262,24 +304,41 @@ Reader::Reader(const std::string& path) : path_(path), root_(h5::open_file(path,
   particles_.diameter = all.read_double("diameter");
   particles_.mass = all.read_double("mass");
   particles_.species = all.read_int("species");
+  // Rows are in id order (docs/FORMAT.md): row k is particle k.
+  for (std::size_t k = 0; k < n; ++k)
+    if (particles_.id[k] != static_cast<std::int64_t>(k))
+      throw Error(path_, all.child_path("id"), "row " + std::to_string(k) + " holds id " +
+                                                   std::to_string(particles_.id[k]) + " (rows must be in id order)");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (!(std::isfinite(particles_.diameter[k]) && particles_.diameter[k] > 0))
+      throw Error(path_, all.child_path("diameter"), "row " + std::to_string(k) + " is not a positive number");
+    if (!(std::isfinite(particles_.mass[k]) && particles_.mass[k] > 0))
+      throw Error(path_, all.child_path("mass"), "row " + std::to_string(k) + " is not a positive number");
+  }
   Location box = all.group("box");
   auto edges = box.read_double("edges");
-  if (edges.size() != 2 || !(edges[0] > 0) || edges[0] != edges[1])
+  if (edges.size() != 2 || !(edges[0] > 0) || !std::isfinite(edges[0]) || edges[0] != edges[1])
     throw Error(path_, box.child_path("edges"), "expected two equal positive box edges");
   box_length_ = edges[0];
   auto ps = all.shape("position/value");
   if (ps.size() != 3 || ps[1] != n || ps[2] != 2)
     throw Error(path_, all.child_path("position/value"), "expected shape [T, N, 2]");
   frame_count_ = ps[0];
-  if (all.shape("position/step").at(0) != frame_count_)
-    throw Error(path_, all.child_path("position/step"), "length differs from position/value");
+  for (const char* name : {"position/step", "position/time"}) {
+    const auto s = all.shape(name);
+    if (s.size() != 1 || s[0] != frame_count_)
+      throw Error(path_, all.child_path(name), "expected shape [" + std::to_string(frame_count_) +
+                                                   "] like position/value");
+  }
   auto as = all.shape("angular_velocity/value");
   if (as.size() != 2 || as[0] != frame_count_ || as[1] != n)
     throw Error(path_, all.child_path("angular_velocity/value"), "expected shape [T, N]");
+  Location g = root_.group(kLeesEdwards);
   for (const char* le : {"offset/value", "strain/value", "shear_rate/value"}) {
-    Location g = root_.group(kLeesEdwards);
-    if (g.shape(le).at(0) != frame_count_)
-      throw Error(path_, g.child_path(le), "length differs from the number of frames");
+    const auto s = g.shape(le);
+    if (s.size() != 1 || s[0] != frame_count_)
+      throw Error(path_, g.child_path(le), "expected shape [" + std::to_string(frame_count_) +
+                                               "] (one value per frame)");
   }
 }
 
@@ -306,12 +365,25 @@ Frame Reader::frame(long k) const {
   f.step = steps.at(i);
   f.time = times.at(i);
   f.position = all.read_rows_double("position/value", i, 1);
-  if (!has_velocity()) throw Error(path_, all.child_path("velocity/value"), "file has no velocities");
+  if (!has_velocity()) throw Error(path_, all.child_path("velocity/value"), "expected shape [T, N, 2]");
   f.velocity = all.read_rows_double("velocity/value", i, 1);
   f.angular_velocity = all.read_rows_double("angular_velocity/value", i, 1);
   f.lees_edwards_offset = le.read_rows_double("offset/value", i, 1).at(0);
   f.strain = le.read_rows_double("strain/value", i, 1).at(0);
   f.shear_rate = le.read_rows_double("shear_rate/value", i, 1).at(0);
+  // Values no run writes: a damaged file, not a state to continue from.
+  const std::string at = " at frame " + std::to_string(idx);
+  for (double x : f.position)
+    if (!(x >= 0 && x <= box_length_))
+      throw Error(path_, all.child_path("position/value"), "position outside the box [0, L]" + at);
+  for (double v : f.velocity)
+    if (!std::isfinite(v)) throw Error(path_, all.child_path("velocity/value"), "not a finite number" + at);
+  for (double w : f.angular_velocity)
+    if (!std::isfinite(w)) throw Error(path_, all.child_path("angular_velocity/value"), "not a finite number" + at);
+  if (!(f.lees_edwards_offset >= 0 && f.lees_edwards_offset <= box_length_))
+    throw Error(path_, le.child_path("offset/value"), "offset outside [0, L]" + at);
+  if (!std::isfinite(f.strain)) throw Error(path_, le.child_path("strain/value"), "not a finite number" + at);
+  if (!std::isfinite(f.shear_rate)) throw Error(path_, le.child_path("shear_rate/value"), "not a finite number" + at);
   return f;
 }
 
@@ -347,6 +419,9 @@ std::vector<std::string> Reader::series_names() const {
     names.push_back(order.substr(start, end - start));
     start = end + 1;
   }
+  for (const auto& name : names)
+    if (name.empty() || !obs.exists(name + "/value"))
+      throw Error(path_, "/observables@series_order", "names series \"" + name + "\" that the file does not hold");
   return names;
 }
 
@@ -372,7 +447,9 @@ Table Reader::table(const std::string& name) const {
   std::size_t len = 0;
   bool first = true;
   for (const auto& col : g.children()) {
-    auto v = g.read_double(col);
+    std::vector<hsize_t> shape;
+    auto v = g.read_double(col, &shape);
+    if (shape.size() != 1) throw Error(path_, g.child_path(col), "expected a column of shape [M]");
     if (!first && v.size() != len) throw Error(path_, g.child_path(col), "column length differs");
     len = v.size();
     first = false;
@@ -404,9 +481,14 @@ bool Reader::has_checkpoint() const { return root_.exists("checkpoint"); }
 Checkpoint Reader::checkpoint() const {
   Location c = root_.group("checkpoint");
   Checkpoint out;
+  // The simulator's restart state; another version's may mean something else.
+  if (c.attr_is_string("format") && c.attr_string("format") != "granular-checkpoint-1")
+    throw Error(path_, "/checkpoint@format", "\"" + c.attr_string("format") +
+                                                 "\" is written by another version (this one reads granular-checkpoint-1)");
   for (const auto& name : c.children()) {
     hid_t d = H5Dopen2(c.id(), name.c_str(), H5P_DEFAULT);
     h5::Handle dh(d, H5Dclose);
+    if (d < 0) throw Error(path_, c.child_path(name), "not a dataset");
     h5::Handle t(H5Dget_type(d), H5Tclose);
     if (H5Tget_class(t.get()) == H5T_INTEGER)
       out.integer[name] = c.read_int(name);

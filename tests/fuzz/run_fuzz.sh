@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets with clang and runs each for a bounded time on a copy of its
+# corpus (tests/fuzz/corpus/<target>, which stays untouched); a ctest test of the main build.
+#   run_fuzz.sh SOURCE_DIR BUILD_DIR SECONDS [TARGET...]
+# Fails on any finding: the crashing input is kept as BUILD_DIR/findings/<target>/crash-*.
+set -euo pipefail
+src=$1 build=$2 seconds=$3
+shift 3
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=(config h5md)
+command -v clang++ > /dev/null || { echo "run_fuzz: clang++ not found (Debian package clang)"; exit 1; }
+start=$(date +%s)
+cmake -S "$src/tests/fuzz" -B "$build" -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo > "$build.configure.log"
+cmake --build "$build" -j "${GRANULAR_FUZZ_JOBS:-2}" --target "${targets[@]/#/fuzz_}" > "$build.build.log" 2>&1 ||
+  { tail -40 "$build.build.log"; exit 1; }
+echo "run_fuzz: built in $(( $(date +%s) - start )) s"
+export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+export TMPDIR=${TMPDIR:-/tmp}
+status=0
+for t in "${targets[@]}"; do
+  work="$build/corpus/$t" findings="$build/findings/$t"
+  rm -rf "$work" "$findings"
+  mkdir -p "$work" "$findings"
+  cp "$src/tests/fuzz/corpus/$t"/* "$work/"
+  dict=()
+  [ -f "$src/tests/fuzz/$t.dict" ] && dict=(-dict="$src/tests/fuzz/$t.dict")
+  if "$build/fuzz_$t" "$work" "${dict[@]}" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
+       -max_len=200000 -print_final_stats=1 -artifact_prefix="$findings/" > "$build/$t.log" 2>&1; then
+    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build/$t.log")
+    echo "run_fuzz: fuzz_$t: $runs executions in $seconds s, corpus $(ls "$work" | wc -l) inputs, no findings"
+  else
+    echo "run_fuzz: fuzz_$t FOUND A PROBLEM (input kept in $findings):"
+    grep -E "ERROR|SUMMARY|==[0-9]+==|#[0-9]+ 0x|uncaught|terminate|what\(\)" "$build/$t.log" | head -40
+    status=1
+  fi
+done
+exit $status
