@@ -374,14 +374,13 @@ Frame Reader::frame(long k) const {
   // Values no run writes: a damaged file, not a state to continue from.
   const std::string at = " at frame " + std::to_string(idx);
   for (double x : f.position)
-    if (!(x >= 0 && x <= box_length_))
-      throw Error(path_, all.child_path("position/value"), "position outside the box [0, L]" + at);
+    if (!std::isfinite(x)) throw Error(path_, all.child_path("position/value"), "not a finite number" + at);
   for (double v : f.velocity)
     if (!std::isfinite(v)) throw Error(path_, all.child_path("velocity/value"), "not a finite number" + at);
   for (double w : f.angular_velocity)
     if (!std::isfinite(w)) throw Error(path_, all.child_path("angular_velocity/value"), "not a finite number" + at);
-  if (!(f.lees_edwards_offset >= 0 && f.lees_edwards_offset <= box_length_))
-    throw Error(path_, le.child_path("offset/value"), "offset outside [0, L]" + at);
+  if (!std::isfinite(f.lees_edwards_offset))
+    throw Error(path_, le.child_path("offset/value"), "not a finite number" + at);
   if (!std::isfinite(f.strain)) throw Error(path_, le.child_path("strain/value"), "not a finite number" + at);
   if (!std::isfinite(f.shear_rate)) throw Error(path_, le.child_path("shear_rate/value"), "not a finite number" + at);
   return f;
