@@ -25,7 +25,7 @@ double fitted_exponent(const std::vector<double>& rate, const std::vector<double
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
-TEST(Bagnold, DiluteFrictionlessStressScalesAsRateSquared) {
+TEST(Bagnold, FrictionlessFluidStressScalesAsRateSquared) {
   const std::string path = test::temp_path("bagnold.h5");
   const RunConfig c = parse_config(R"(
 [system]
