@@ -100,9 +100,10 @@ TEST_P(NeighborListCompleteness, FindsEveryPairTheBruteForceSearchFinds) {
   for (const auto& c : contacts) EXPECT_TRUE(listed.count(c)) << c.first << "-" << c.second;
 }
 
-// N = 24: brute-force path (L < 4 cells); N = 100: 6 cells a side; N = 600: 15 cells.
+// N = 24: brute-force path (L < 4 cells); N = 48: exactly 4 cells a side (the image rows
+// span every column); N = 100: 6 cells; N = 600: 15 cells.
 INSTANTIATE_TEST_SUITE_P(Strains, NeighborListCompleteness,
-                         ::testing::Combine(::testing::Values(24, 100, 600), ::testing::Values(0.0, 0.3, 0.5, 17.25)));
+                         ::testing::Combine(::testing::Values(24, 48, 100, 600), ::testing::Values(0.0, 0.3, 0.5, 17.25)));
 
 namespace {
 // Contacts (delta > 0) at the current positions, by the box's minimum image.
