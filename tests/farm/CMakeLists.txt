@@ -1,9 +1,12 @@
 # Tests of the sweep farm (label "farm"): plan expansion and validation, cost rules and the
 # manifest in-process; the local pool and the MPI farm end to end with the real binary.
+# Labels "unit;farm" for every test here (a list in gtest_discover_tests' PROPERTIES keeps
+# only its first item with CMake 3.25).
+set_property(DIRECTORY PROPERTY LABELS unit farm)
 add_executable(farm_unit_tests plan_test.cpp cost_test.cpp manifest_test.cpp)
 target_link_libraries(farm_unit_tests PRIVATE granular_farm GTest::gtest_main)
 target_compile_definitions(farm_unit_tests PRIVATE FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
-gtest_discover_tests(farm_unit_tests PROPERTIES LABELS "unit;farm")
+gtest_discover_tests(farm_unit_tests PROPERTIES LABELS "farm")
 
 # The end-to-end tests run the real `granular sweep` (cli/ builds it with granular_farm).
 set(farm_exe granular)
@@ -14,4 +17,4 @@ target_link_libraries(farm_sweep_tests PRIVATE granular_farm GTest::gtest_main)
 target_compile_definitions(farm_sweep_tests PRIVATE
   FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" FARM_GRANULAR_EXE="$<TARGET_FILE:${farm_exe}>"
   FARM_MPIRUN="$<$<BOOL:${GRANULAR_FARM_HAVE_MPI}>:${FARM_MPIRUN}>")
-gtest_discover_tests(farm_sweep_tests PROPERTIES LABELS "unit;farm" DISCOVERY_TIMEOUT 30)
+gtest_discover_tests(farm_sweep_tests PROPERTIES LABELS "farm" DISCOVERY_TIMEOUT 30)
