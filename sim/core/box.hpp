@@ -37,7 +37,12 @@ struct LeesEdwardsBox {
       y -= n * length;
       x -= n * offset;
     }
-    if (y >= length) y = 0.0;  // guard round-off at the edge
+    // Round-off at the edge: y - n L can round to exactly L (y a hair below 0), which is
+    // y = 0 one image further down, so that image's x shift applies too.
+    if (y >= length) {
+      y = 0.0;
+      x -= offset;
+    }
     x -= length * std::floor(x / length);
     if (x >= length) x = 0.0;
   }
