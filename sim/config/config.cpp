@@ -237,6 +237,19 @@ double collision_time(const ContactParams& c, double mass) {
   return std::numbers::pi / w;
 }
 
+double max_time_step(const ContactParams& c, double mass, double inertia_factor) {
+  // Explicit integration of a dashpot eta acting on an effective mass m_e is stable only for
+  // dt < 2 m_e / eta. Normal: m_e = m/2. Tangential: the contact points also turn the disks,
+  // 1/m_t = 2/m + 2 r^2/I = 2/m + 1/(2 f m) for I = f m sigma^2.
+  const double m_normal = 0.5 * mass;
+  const double m_tangential = 1.0 / (2.0 / mass + 1.0 / (2.0 * inertia_factor * mass));
+  double t = collision_time(c, mass);
+  if (c.kt > 0) t = std::min(t, std::numbers::pi * std::sqrt(m_tangential / c.kt));
+  if (c.eta_n > 0) t = std::min(t, 2.0 * m_normal / c.eta_n);
+  if (c.eta_t > 0) t = std::min(t, 2.0 * m_tangential / c.eta_t);
+  return 0.2 * t;
+}
+
 RunConfig parse_config(const std::string& toml_text, const std::string& source,
                        const std::vector<std::string>& overrides) {
   toml::table doc;
@@ -276,10 +289,11 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source,
 
   // Rules across keys.
   if (c.system.N % 4 != 0) fail(source, fmt::format("system.N = {} must be divisible by 4 (four species of N/4)", c.system.N));
-  const double tc = collision_time(c.contact, 1.0);
-  if (c.integrator.dt > 0.2 * tc)
-    fail(source, fmt::format("integrator.dt = {} is too large for the contact stiffness (allowed: (0, {:.4g}], "
-                             "0.2 of the collision time {:.4g})", c.integrator.dt, 0.2 * tc, tc));
+  const double dt_max = max_time_step(c.contact, 1.0, c.system.inertia_factor);
+  if (c.integrator.dt > dt_max)
+    fail(source, fmt::format("integrator.dt = {} is too large for the contact stiffness and damping (allowed: (0, {:.4g}]: "
+                             "0.2 of the shortest of the collision time {:.4g} and the dashpot times)",
+                             c.integrator.dt, dt_max, collision_time(c.contact, 1.0)));
   if (c.system.initial != "random" && !std::filesystem::exists(c.system.initial))
     fail(source, "system.initial = \"" + c.system.initial + "\": file not found");
   if (c.protocol.rate_min > c.protocol.rate_max)

@@ -38,7 +38,8 @@ void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& l
         continue;
       }
       const double r = std::sqrt(r2);
-      const double nx = dx / r, ny = dy / r;
+      const double inv_r = 1.0 / r;
+      const double nx = dx * inv_r, ny = dy * inv_r;
       const double tx = -ny, ty = nx;
       const double dvx = uxi - ux[j] + req.shear_rate * dy;
       const double dvy = uyi - uy[j];
@@ -53,10 +54,10 @@ void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& l
         // d(k_n delta^2/2) = -k_n delta v_n dt, d(k_t u_t^2/2) = k_t u_t du_t (MODEL.md section 2).
         const double du = req.update_history ? c.ut_next - ut : 0.0;
         sums.dissipated += -(c.fn * vn + c.ft * vt) * req.dt + law.kn * delta * vn * req.dt - law.kt * ut * du;
-        sums.virial_xy += dx * (c.fn * ny + c.ft * ty);
       }
       const double Fx = c.fn * nx + c.ft * tx;
       const double Fy = c.fn * ny + c.ft * ty;
+      if constexpr (kEnergy) sums.virial_xy += dx * Fy;
       fxi += Fx;
       fyi += Fy;
       tqi -= ri * c.ft;

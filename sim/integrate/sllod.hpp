@@ -14,15 +14,25 @@ namespace granular {
 inline void sllod_kick(Particles& p, double half_dt, double shear_rate, bool second_half) {
   const std::size_t n = p.size();
   const double inv_m = 1.0 / p.mass;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (second_half) {
-      p.uy[i] += half_dt * p.fy[i] * inv_m;
-      p.ux[i] += half_dt * (p.fx[i] * inv_m - shear_rate * p.uy[i]);
-    } else {
-      p.ux[i] += half_dt * (p.fx[i] * inv_m - shear_rate * p.uy[i]);
-      p.uy[i] += half_dt * p.fy[i] * inv_m;
+  double* __restrict ux = p.ux.data();
+  double* __restrict uy = p.uy.data();
+  double* __restrict om = p.omega.data();
+  const double* __restrict fx = p.fx.data();
+  const double* __restrict fy = p.fy.data();
+  const double* __restrict tq = p.torque.data();
+  const double* __restrict inv_i = p.inv_inertia.data();
+  if (second_half) {
+    for (std::size_t i = 0; i < n; ++i) {
+      uy[i] += half_dt * fy[i] * inv_m;
+      ux[i] += half_dt * (fx[i] * inv_m - shear_rate * uy[i]);
+      om[i] += half_dt * tq[i] * inv_i[i];
     }
-    p.omega[i] += half_dt * p.torque[i] * p.inv_inertia[i];
+  } else {
+    for (std::size_t i = 0; i < n; ++i) {
+      ux[i] += half_dt * (fx[i] * inv_m - shear_rate * uy[i]);
+      uy[i] += half_dt * fy[i] * inv_m;
+      om[i] += half_dt * tq[i] * inv_i[i];
+    }
   }
 }
 
@@ -31,17 +41,23 @@ inline void sllod_kick(Particles& p, double half_dt, double shear_rate, bool sec
 // Returns sum u_x u_y of the (half-step) velocities, for the kinetic shear stress.
 inline double sllod_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate) {
   const std::size_t n = p.size();
+  double* __restrict x = p.x.data();
+  double* __restrict y = p.y.data();
+  double* __restrict dxs = p.disp_x.data();
+  double* __restrict dys = p.disp_y.data();
+  const double* __restrict ux = p.ux.data();
+  const double* __restrict uy = p.uy.data();
   double sum_uxuy = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
-    sum_uxuy += p.ux[i] * p.uy[i];
-    const double dxp = dt * p.ux[i], dyp = dt * p.uy[i];
-    p.x[i] += dxp + dt * shear_rate * (p.y[i] + 0.5 * dyp);
-    p.y[i] += dyp;
-    p.disp_x[i] += dxp;
-    p.disp_y[i] += dyp;
+    sum_uxuy += ux[i] * uy[i];
+    const double dxp = dt * ux[i], dyp = dt * uy[i];
+    x[i] += dxp + dt * shear_rate * (y[i] + 0.5 * dyp);
+    y[i] += dyp;
+    dxs[i] += dxp;
+    dys[i] += dyp;
   }
   box.shear_by(shear_rate * dt);
-  for (std::size_t i = 0; i < n; ++i) box.wrap(p.x[i], p.y[i]);
+  for (std::size_t i = 0; i < n; ++i) box.wrap_small(x[i], y[i]);
   return sum_uxuy;
 }
 

@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fmt/format.h>
@@ -104,6 +106,29 @@ void RunDriver::record(const Observables& o) {
   Row row{sim_->step, sim_->time, series_row(o, *sim_)};
   writer_->add_series(row.step, row.time, row.values);
   rows_.push_back(std::move(row));
+  check_energy_balance();
+}
+
+// Energy balance of the sheared run since its first row: the shear work must equal the
+// dissipation plus the change of stored energy. With the first-order dashpot integration the
+// residual is ~0.5% at the default dt and grows with dt; above 5% the time step is too large.
+void RunDriver::check_energy_balance() {
+  if (energy_warned_ || rows_.size() < 10 || !sim_->track_energy) return;
+  const std::size_t w = column("shear_work"), d = column("dissipated_energy"), k = column("kinetic_energy"),
+                    r = column("rotational_energy"), e = column("elastic_energy");
+  const auto& a = rows_.front().values;
+  const auto& b = rows_.back().values;
+  const double work = b[w] - a[w], diss = b[d] - a[d];
+  const double stored = (b[k] + b[r] + b[e]) - (a[k] + a[r] + a[e]);
+  const double scale = std::max(std::fabs(work), std::fabs(diss));
+  if (scale <= 0) return;
+  energy_imbalance_ = (work - diss - stored) / scale;
+  if (std::fabs(energy_imbalance_) > 0.05) {
+    energy_warned_ = true;
+    fmt::print(stderr, "\ngranular: warning: energy balance broken at step {}: shear work {:.4g}, dissipated {:.4g}, "
+               "stored change {:.4g} (residual {:.1f}%); reduce integrator.dt\n",
+               sim_->step, work, diss, stored, 100.0 * energy_imbalance_);
+  }
 }
 
 void RunDriver::commit_checkpoint(bool with_frame) {
@@ -199,6 +224,7 @@ void RunDriver::finish(const SummaryStats& s, const std::map<std::string, double
                                      {"rows", double(s.rows)},
                                      {"steps", double(sim_->step)},
                                      {"particle_steps_per_second", particle_steps_per_second()},
+                                     {"energy_balance_residual", energy_imbalance_},
                                      {"completed", 1.0}};
   for (const auto& [k, v] : extra) a[k] = v;
   writer_->set_attrs("summary", a);

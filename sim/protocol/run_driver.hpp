@@ -95,6 +95,12 @@ class RunDriver {
   double progress_fraction_ = 0;
   std::string progress_label_;
   bool tty_ = false;
+  void check_energy_balance();
+  bool energy_warned_ = false;
+  double energy_imbalance_ = 0;  // relative residual of the energy balance since the first row
+
+ public:
+  double energy_imbalance() const { return energy_imbalance_; }
 };
 
 // Installs SIGINT/SIGTERM handlers that ask running protocols to stop at the next step.
