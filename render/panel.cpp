@@ -32,7 +32,11 @@ std::string format(const char* fmt, double v) {
 }  // namespace
 
 Panel load_panel(const h5md::Reader& reader, long k) {
-  const h5md::Frame f = reader.frame(k);  // throws for out of range / no velocities
+  // The arrows need velocities; say so in the user's words before reading the frame.
+  if (reader.frame_count() > 0 && !reader.has_velocity())
+    throw h5::Error(reader.path(), "/particles/all/velocity/value",
+                    "file has no velocities (render draws the peculiar momentum of every particle)");
+  const h5md::Frame f = reader.frame(k);  // throws for a frame out of range
   const long index = k < 0 ? long(reader.frame_count()) + k : k;
   const auto& particles = reader.particles();
   Panel p;

@@ -1,6 +1,6 @@
 // The scaled peculiar momentum drawn as arrows (issue 5):
-//   p_i = m_i (v_i - rate * y_i e_x)        peculiar momentum (MODEL.md: SLLOD p_i),
-//   T   = sum_i |p_i|^2 / (2 m_i N)         kinetic temperature of the frame (FORMAT.md),
+//   p_i = m_i (v_i - rate * y_i e_x)        SLLOD peculiar momentum (paper Eqs. 3-4),
+//   T   = sum_i |p_i|^2 / (2 m_i N)         granular temperature of the frame (FORMAT.md),
 //   q_i = p_i / sqrt(m_i T)                 the scaled momentum, sum_i |q_i|^2 = 2 N.
 // y_i is the wrapped position in [0, L): the shear profile has its origin at the box bottom.
 #pragma once

@@ -74,7 +74,9 @@ void run_render_job(const RenderJob& job, std::ostream* log) {
   if (job.all) {
     movie.emplace(job.snapshot);
     if (movie->frame_count() == 0) throw h5::Error(job.snapshot, "particles/all/position", "file holds no frames");
-    if (!movie->has_velocity()) throw h5::Error(job.snapshot, "particles/all/velocity/value", "file has no velocities");
+    if (!movie->has_velocity())
+      throw h5::Error(job.snapshot, "/particles/all/velocity/value",
+                      "file has no velocities (render draws the peculiar momentum of every particle)");
     std::filesystem::create_directories(job.output);
   } else if (!job.snapshot.empty()) {
     panels.push_back(load_panel(h5md::Reader(job.snapshot), job.frame));

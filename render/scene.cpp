@@ -36,6 +36,13 @@ Rgba arrow_colour(double qx, double qy, const RenderStyle& style) {
                                                       : magnitude_colour(std::hypot(qx, qy), style.max_magnitude);
 }
 
+// The two lines of legend text, right of the colour key.
+std::vector<std::string> legend_text(const RenderStyle& style) {
+  char ref[96];
+  std::snprintf(ref, sizeof ref, "arrow for |p|/sqrt(mT) = 1 (%g sigma_0):", style.arrow_scale);
+  return {style.colouring == ArrowColouring::direction ? "colour: direction of p/sqrt(mT)" : "colour: |p|/sqrt(mT)", ref};
+}
+
 // The legend under a box: colour key (rosette of directions or colour bar) and the
 // reference arrow of |p|/sqrt(mT) = 1, so the arrow scale can be read off the image.
 void add_legend(Scene& s, const PixelRect& box, double px_per_unit, int top, int scale,
@@ -52,9 +59,9 @@ void add_legend(Scene& s, const PixelRect& box, double px_per_unit, int top, int
       s.legend_arrows.push_back({cx, cy, dx, dy, direction_colour(std::cos(a), std::sin(a))});
     }
     text_left = box.x + height + 2 * kCellWidth * scale;
-    add_text(s, "colour: direction of p/sqrt(mT)", text_left, top, scale, kInk);
+    add_text(s, legend_text(style)[0], text_left, top, scale, kInk);
   } else {
-    const int bar_w = std::max(8, box.w / 3), bar_h = kCellHeight * scale;
+    const int bar_w = 10 * kCellWidth * scale, bar_h = kCellHeight * scale;
     for (int i = 0; i < bar_w; ++i)
       s.rects.push_back({float(box.x + i), float(s.height - top - bar_h), 1.0f, float(bar_h),
                          magnitude_colour((i + 0.5) / bar_w * style.max_magnitude, style.max_magnitude)});
@@ -65,11 +72,9 @@ void add_legend(Scene& s, const PixelRect& box, double px_per_unit, int top, int
       add_text(s, std::to_string(v), x - kGlyphWidth * scale / 2, top + bar_h + 2 * scale, scale, kInk);
     }
     text_left = box.x + bar_w + 2 * kCellWidth * scale;
-    add_text(s, "colour: |p|/sqrt(mT)", text_left, top, scale, kInk);
+    add_text(s, legend_text(style)[0], text_left, top, scale, kInk);
   }
-  char ref[96];
-  std::snprintf(ref, sizeof ref, "arrow for |p|/sqrt(mT) = 1 (%g sigma_0):", style.arrow_scale);
-  add_text(s, ref, text_left, top + line, scale, kInk);
+  add_text(s, legend_text(style)[1], text_left, top + line, scale, kInk);
   const float len = float(style.arrow_scale * px_per_unit);
   s.legend_arrows.push_back({float(text_left), float(s.height - top - 2 * line - line / 2), len, 0.0f, kInk});
 }
@@ -93,6 +98,10 @@ Scene build_scene(const std::vector<Panel>& panels, int width, int height, const
     captions.push_back(panel_caption(p));
     for (const auto& l : captions.back()) longest = std::max(longest, l.size());
   }
+  // The legend text starts right of its colour key: 7 characters for the rosette, 12 for
+  // the colour bar (10 characters wide) and the gap.
+  const std::size_t key = style.colouring == ArrowColouring::direction ? 7 : 12;
+  for (const auto& l : legend_text(style)) longest = std::max(longest, l.size() + key);
   const int fit = (pw - 2 * margin) / (int(longest) * kCellWidth);
   const int scale = std::max(1, std::min(std::min(pw, height) / 300, fit));
   const int line = (kCellHeight + 1) * scale;

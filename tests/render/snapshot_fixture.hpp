@@ -8,6 +8,9 @@
 //      reappears one box down at (5 - 2, -0.2), near the bottom at x = 3.
 // T = (1 + 1 + 0.25) / (2 * 4) = 0.28125.
 #pragma once
+#include <gtest/gtest.h>
+
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -61,7 +64,14 @@ inline granular::h5md::Frame frame(int k, double shift = 0) {
 
 // Writes `frames` frames, a coordination-number series and a two-row sweep table
 // (frame 0 on the decreasing branch, frame 1 on the increasing one).
-inline std::string write(const std::string& path, int frames = 1, double shift = 0) {
+inline std::string write(std::string path, int frames = 1, double shift = 0) {
+  // ctest -j runs tests in parallel processes: make the file name unique to the test.
+  if (const auto* t = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    std::string tag = std::string(t->test_suite_name()) + "_" + t->name();
+    for (char& c : tag)
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    path.insert(path.rfind('.'), "_" + tag);
+  }
   std::remove(path.c_str());
   granular::h5md::Writer w(path, header());
   for (int k = 0; k < frames; ++k) {
