@@ -82,6 +82,30 @@ TEST(LeesEdwards, PairSeparationIsTheSameWhicheverImageIsUsed) {
   }
 }
 
+TEST(LeesEdwards, WrapAtTheEdgesKeepsThePhysicalPosition) {
+  // Positions a hair outside the cell (as a drift leaves them) wrap to an equivalent point:
+  // the minimum-image distance to the intended point is zero. y = -1e-17 wraps to y = L - 1e-17,
+  // which rounds to L, i.e. to y = 0 of the cell and x unchanged.
+  const double L = 10.0;
+  for (double offset : {0.0, 3.0, 7.5}) {
+    LeesEdwardsBox box = make_box(L, offset);
+    struct Case { double x, y, x_eq, y_eq; };  // (x, y) and a point it is physically at
+    for (const Case c : {Case{5.0, -1e-17, 5.0, 0.0}, Case{5.0, -1e-300, 5.0, 0.0}, Case{5.0, L, 5.0 - offset, 0.0},
+                         Case{5.0, -0.25, 5.0 + offset, L - 0.25}, Case{5.0, L + 0.25, 5.0 - offset, 0.25},
+                         Case{5.0, 2 * L - 1e-15, 5.0 - offset, L - 1e-15}, Case{-1e-17, 4.0, 0.0, 4.0}}) {
+      double x = c.x, y = c.y;
+      box.wrap(x, y);
+      EXPECT_GE(y, 0.0);
+      EXPECT_LT(y, L);
+      EXPECT_GE(x, 0.0);
+      EXPECT_LT(x, L);
+      double dx = x - c.x_eq, dy = y - c.y_eq;
+      box.minimum_image(dx, dy);
+      EXPECT_NEAR(std::hypot(dx, dy), 0.0, 1e-12) << "offset " << offset << " at (" << c.x << ", " << c.y << ")";
+    }
+  }
+}
+
 class NeighborListCompleteness : public ::testing::TestWithParam<std::tuple<int, double>> {};
 
 TEST_P(NeighborListCompleteness, FindsEveryPairTheBruteForceSearchFinds) {
