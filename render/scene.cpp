@@ -102,11 +102,17 @@ Scene build_scene(const std::vector<Panel>& panels, int width, int height, const
   // the colour bar (10 characters wide) and the gap.
   const std::size_t key = style.colouring == ArrowColouring::direction ? 7 : 12;
   for (const auto& l : legend_text(style)) longest = std::max(longest, l.size() + key);
-  const int fit = (pw - 2 * margin) / (int(longest) * kCellWidth);
-  const int scale = std::max(1, std::min(std::min(pw, height) / 300, fit));
+  // Text starts at the box's left edge and must end inside the panel; the box side
+  // depends on the text height, so shrink the text until both fit.
+  int scale = std::max(1, std::min(pw, height) / 300), side = 0;
+  for (;; --scale) {
+    const int line = (kCellHeight + 1) * scale;
+    side = std::min(pw - 2 * margin, height - 3 * margin - (kCaptionLines + kLegendLines) * line);
+    const int left = (pw - side) / 2;
+    if (scale == 1 || left + int(longest) * kCellWidth * scale <= pw - margin / 2) break;
+  }
   const int line = (kCellHeight + 1) * scale;
-  const int caption_h = kCaptionLines * line, legend_h = kLegendLines * line;
-  const int side = std::min(pw - 2 * margin, height - 3 * margin - caption_h - legend_h);
+  const int caption_h = kCaptionLines * line;
   if (side < 8) throw std::invalid_argument("render: image too small for the box and its labels");
   const int frame_t = std::max(1, scale / 2);
 
