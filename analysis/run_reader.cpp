@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include "analysis/block_average.hpp"
@@ -64,7 +65,7 @@ std::optional<BlockAverage> window_average(const h5md::Reader& r, const std::str
 void fill_window(const h5md::Reader& r, const ReadOptions& o, Estimate& S, Estimate& P, Estimate& Z,
                  std::size_t& block_size) {
   auto sum = r.attrs("summary");
-  if (sum.count("S_mean") && sum.count("P_mean")) {
+  if (!o.from_series && sum.count("S_mean") && sum.count("P_mean")) {
     S = {sum["S_mean"], sum.count("S_err") ? sum["S_err"] : 0.0};
     P = {sum["P_mean"], sum.count("P_err") ? sum["P_err"] : 0.0};
     if (sum.count("Z_mean")) Z = {sum["Z_mean"], sum.count("Z_err") ? sum["Z_err"] : 0.0};
@@ -87,7 +88,20 @@ std::optional<std::string> run_string_if(const h5md::Reader& r, const std::strin
   return it->second;
 }
 
-void read_sweep(const h5md::Reader& r, RunData& out) {
+// Block average of observables/<name> over the rows with strain in [begin, end].
+std::optional<BlockAverage> strain_window_average(const h5md::Reader& r, const std::string& name,
+                                                  const std::vector<double>& strain, double begin, double end,
+                                                  const ReadOptions& o) {
+  if (!r.has_series(name)) return std::nullopt;
+  auto v = r.series(name).value;
+  std::vector<double> window;
+  for (std::size_t i = 0; i < v.size() && i < strain.size(); ++i)
+    if (strain[i] >= begin && strain[i] <= end) window.push_back(v[i]);
+  if (window.size() < 2) return std::nullopt;
+  return block_average(window, o.min_blocks);
+}
+
+void read_sweep(const h5md::Reader& r, RunData& out, const ReadOptions& o) {
   if (!r.has_table("sweep")) throw file_error(r.path(), "protocol sweep but no /sweep table");
   auto t = r.table("sweep");
   for (const char* col : {"branch", "shear_rate", "S", "P"})
@@ -106,6 +120,17 @@ void read_sweep(const h5md::Reader& r, RunData& out) {
     p.P = {col("P", i), col("P_err", i)};
     p.Z = {col("Z", i), col("Z_err", i)};
     p.block_size = std::size_t(col("block_size", i));
+    if (o.from_series) {  // the row's own window, block-averaged here
+      if (!r.has_series("strain") || !t.columns.count("strain_begin") || !t.columns.count("strain_end"))
+        throw file_error(r.path(), "from-series needs observables/strain and sweep strain_begin/strain_end");
+      const auto strain = r.series("strain").value;
+      const double b = col("strain_begin", i), e = col("strain_end", i);
+      auto s = strain_window_average(r, "shear_stress", strain, b, e, o);
+      auto pr = strain_window_average(r, "pressure", strain, b, e, o);
+      if (!s || !pr) throw file_error(r.path(), fmt::format("sweep row {}: fewer than 2 series rows in its window", i));
+      p.S = {s->mean, s->error}, p.P = {pr->mean, pr->error}, p.block_size = s->block_size;
+      if (auto z = strain_window_average(r, "coordination_number", strain, b, e, o)) p.Z = {z->mean, z->error};
+    }
     p.file = out.path;
     out.points.push_back(p);
   }
@@ -127,7 +152,7 @@ RunData read_run(const std::string& path, const ReadOptions& options) {
   out.protocol = *protocol;
 
   if (out.protocol == "sweep") {
-    read_sweep(r, out);
+    read_sweep(r, out, options);
     return out;
   }
   if (out.protocol == "quasistatic") {

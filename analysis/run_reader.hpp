@@ -15,6 +15,10 @@ struct ReadOptions {
   // of the series rows.
   double default_warmup_fraction = 0.2;
   std::size_t min_blocks = 8;  // block-averaging floor (block_average.hpp)
+  // Recompute every window mean here from the observables (block_average.hpp) instead of
+  // taking the simulator's `summary` / `sweep` values: SL, SC, QS after the warm-up, each
+  // sweep row over its window [strain_begin, strain_end].
+  bool from_series = false;
 };
 
 struct RunData {

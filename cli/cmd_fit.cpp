@@ -31,6 +31,8 @@ void register_fit(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   sub->add_option("--min-points", a->options.min_points_per_mu, "points per mu a collapse needs")
       ->capture_default_str()->check(CLI::Range(2, 1000));
+  sub->add_flag("--from-series", a->options.read.from_series,
+                "recompute every window mean by block averaging the observables instead of reading the run's summary");
   sub->add_option("--bootstrap", a->options.fit.bootstrap, "bootstrap replicates (0: none)")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_option("--seed", a->options.fit.seed, "seed of the bootstrap")->capture_default_str();

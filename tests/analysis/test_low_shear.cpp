@@ -113,3 +113,40 @@ TEST(MacroscopicFriction, LevelIsTheWeightedMeanAndFlagsAPhiDependence) {
   EXPECT_EQ(a[0].constancy.ndf, 4);
   EXPECT_GT(friction_levels(sloped)[0].constancy.reduced_chi2(), 50.0);
 }
+
+// With from_series every sweep row is block-averaged over its own strain window.
+TEST(RunReader, SweepRowsFromTheSeriesUseEachRowsWindow) {
+  const std::string dir = synth::fresh_dir("reader_sweep_series");
+  auto h = synth::run_header(2.0, 0.79, "sweep", 1e-3, 0,
+                             {{"shear_stress", "k_n/sigma_0"}, {"pressure", "k_n/sigma_0"}, {"strain", "1"}});
+  std::mt19937_64 rng(52);
+  std::normal_distribution<double> g(0.0, 1.0);
+  h5md::Writer w(dir + "/sweep.h5", h);
+  // Two rates, each waited on over strain [2k, 2k + 1) and measured over [2k + 1, 2k + 2).
+  const double S_planted[2] = {3e-3, 1e-3};
+  h5md::Table t;
+  for (int k = 0; k < 2; ++k) {
+    for (int i = 0; i < 2000; ++i) {
+      const double strain = 2 * k + i / 1000.0;
+      const bool measuring = strain >= 2 * k + 1;
+      w.add_series(k * 2000 + i, 0, {measuring ? S_planted[k] + 1e-4 * g(rng) : 1.0, 2e-2 + 1e-4 * g(rng), strain});
+    }
+    for (auto [c, v] : std::map<std::string, double>{{"branch", 0}, {"index", k}, {"shear_rate", 1e-3 / (k + 1)},
+                                                     {"S", -1}, {"S_err", 0}, {"P", -1}, {"P_err", 0},
+                                                     {"strain_begin", 2 * k + 1}, {"strain_end", 2 * k + 1.999},
+                                                     {"block_size", 1}})
+      t.columns[c].push_back(v);
+  }
+  w.set_table("sweep", t);
+  w.commit();
+  ReadOptions o;
+  o.from_series = true;
+  auto d = read_run(dir + "/sweep.h5", o);
+  ASSERT_EQ(d.points.size(), 2u);
+  for (int k = 0; k < 2; ++k) {
+    EXPECT_NEAR(d.points[k].S.value, S_planted[k], 3 * d.points[k].S.error);
+    EXPECT_NEAR(d.points[k].S.error, 1e-4 / std::sqrt(1000.0), 0.3 * 1e-4 / std::sqrt(1000.0));
+    EXPECT_NEAR(d.points[k].P.value, 2e-2, 3 * d.points[k].P.error);
+  }
+  EXPECT_EQ(read_run(dir + "/sweep.h5").points[0].S.value, -1);  // by default the table is taken as written
+}
