@@ -27,8 +27,15 @@ void register_sweep(CLI::App& app) {
   cmd->callback([args] {
     granular::cli::g_action = [args]() -> int {
       using namespace granular::farm;
-      // The whole plan is expanded and every run validated before anything starts.
-      const Plan plan = load_plan(args->plan);
+      // The whole plan is expanded and every run validated before anything starts; under
+      // MPI every rank does it, and only rank 0 reports a bad plan.
+      Plan plan;
+      try {
+        plan = load_plan(args->plan);
+      } catch (const std::exception&) {
+        if (launched_by_mpi() && launcher_rank() > 0) return 1;
+        throw;
+      }
       FarmOptions o;
       o.dir = args->dir;
       o.jobs = args->jobs;

@@ -22,6 +22,7 @@ struct FarmOptions {
 
 // True if this process was started by an MPI launcher (mpirun, mpiexec, srun with PMI/PMIx).
 bool launched_by_mpi();
+int launcher_rank();  // this process's rank as the launcher's environment gives it (0 if none)
 bool mpi_available();  // built with MPI
 
 // Returns the exit status: 0 all runs done, 1 a run failed, 3 interrupted by a signal.

@@ -1,5 +1,7 @@
 #include "farm/ledger.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -30,6 +32,14 @@ Ledger::Ledger(const Plan& plan, std::string dir, const std::string& mode, int w
                const std::string& command_line)
     : plan_(plan), dir_(std::move(dir)) {
   fs::create_directories(fs::path(dir_) / "logs");
+  const std::string lock = (fs::path(dir_) / "sweep.lock").string();
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_fd_ < 0) throw std::runtime_error(lock + ": cannot create the sweep lock");
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw std::runtime_error(dir_ + ": another `granular sweep` is running on this directory");
+  }
   for (const auto& run : plan.runs) costs_.push_back(estimate_cost(run.config, plan.cost));
   manifest_ = make_manifest(plan, costs_, read_manifest(dir_));
   for (const auto& run : plan.runs) {
@@ -59,6 +69,10 @@ Ledger::Ledger(const Plan& plan, std::string dir, const std::string& mode, int w
                                       {"start", utc_text(now_epoch())}, {"runs_to_do", todo_.size()},
                                       {"runs_already_done", done_}});
   save();
+}
+
+Ledger::~Ledger() {
+  if (lock_fd_ >= 0) ::close(lock_fd_);  // releases the lock
 }
 
 std::string Ledger::output_path(std::size_t run) const { return (fs::path(dir_) / plan_.runs.at(run).file()).string(); }

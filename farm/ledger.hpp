@@ -21,9 +21,13 @@ FileState file_state(const std::string& path, const RunConfig& config);
 class Ledger {
  public:
   // Checks every existing output file of the plan in `dir` (creating dir and dir/logs) and
-  // records this invocation; nothing runs yet.
+  // records this invocation; nothing runs yet. Holds DIR/sweep.lock: a second sweep on the
+  // same directory at the same time is refused (it would run the same runs into the same files).
   Ledger(const Plan& plan, std::string dir, const std::string& mode, int workers, int threads,
          const std::string& command_line);
+  ~Ledger();
+  Ledger(const Ledger&) = delete;
+  Ledger& operator=(const Ledger&) = delete;
 
   const std::vector<std::size_t>& todo() const { return todo_; }  // longest first
   std::size_t done_count() const { return done_; }
@@ -47,6 +51,7 @@ class Ledger {
   std::vector<RunCost> costs_;
   std::vector<std::size_t> todo_;
   std::size_t done_ = 0, failed_ = 0, interrupted_ = 0;
+  int lock_fd_ = -1;
 };
 
 }  // namespace granular::farm

@@ -2,7 +2,7 @@
 //
 //   base = "run.toml"                  # the base config, relative to the plan file
 //   samples = 2                        # runs per grid point: system.sample = k, seed = seed + k
-//   [grid]                             # product over the listed values, in key order
+//   [grid]                             # product over the values, keys in alphabetical order
 //   "contact.mu" = [0.0, 2.0]
 //   "system.phi" = {start = 0.80, stop = 0.84, step = 0.02}          # arithmetic, stop included
 //   "protocol.shear_rate" = {start = 1e-3, stop = 1e-5, factor = 0.1} # geometric

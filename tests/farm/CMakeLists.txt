@@ -3,7 +3,7 @@
 # Labels "unit;farm" for every test here (a list in gtest_discover_tests' PROPERTIES keeps
 # only its first item with CMake 3.25).
 set_property(DIRECTORY PROPERTY LABELS unit farm)
-add_executable(farm_unit_tests plan_test.cpp cost_test.cpp manifest_test.cpp)
+add_executable(farm_unit_tests plan_test.cpp cost_test.cpp manifest_test.cpp ledger_test.cpp)
 target_link_libraries(farm_unit_tests PRIVATE granular_farm GTest::gtest_main)
 target_compile_definitions(farm_unit_tests PRIVATE FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(farm_unit_tests PROPERTIES LABELS "farm")
