@@ -11,3 +11,6 @@ add_test(NAME interop_h5py_ase_lammps
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_interop.py $<TARGET_FILE:granular>
           ${CMAKE_CURRENT_BINARY_DIR}/interop)
 set_tests_properties(interop_h5py_ase_lammps PROPERTIES LABELS "io")
+
+# gtest_discover_tests keeps only the first item of a LABELS list (CMake 3.25): label the directory.
+set_property(DIRECTORY PROPERTY LABELS unit io)
