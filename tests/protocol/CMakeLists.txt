@@ -5,5 +5,8 @@ add_executable(test_protocol
   test_quasistatic.cpp test_relaxation.cpp test_stress_control.cpp test_sweep_points.cpp
   test_sweep_resume.cpp test_quasistatic_resume.cpp test_bagnold.cpp test_ensemble.cpp)
 target_link_libraries(test_protocol granular_sim GTest::gtest_main)
-gtest_discover_tests(test_protocol TEST_FILTER "-*Slow*" PROPERTIES LABELS "physics;protocol")
-gtest_discover_tests(test_protocol TEST_FILTER "*Slow*" PROPERTIES LABELS "physics;protocol;slow")
+# Labels as a directory property: gtest_discover_tests writes a list given in PROPERTIES
+# unquoted, so only its first element would become a label.
+set_property(DIRECTORY PROPERTY LABELS physics protocol)
+gtest_discover_tests(test_protocol TEST_FILTER "-*Slow*")
+gtest_discover_tests(test_protocol TEST_FILTER "*Slow*" PROPERTIES LABELS slow)
