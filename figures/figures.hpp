@@ -1,0 +1,46 @@
+// The paper's figures from a FitReport (analysis/run_fit.hpp): one function per kind, one
+// source file each (<kind>_figure.cpp). Each writes one file whose format follows its
+// extension (canvas.hpp). A kind whose data the report lacks throws NoFigureData, naming
+// what is missing, instead of drawing an empty frame.
+#pragma once
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "analysis/run_fit.hpp"
+#include "figures/canvas.hpp"
+#include "figures/figure_kind.hpp"
+
+namespace granular::figures {
+
+class NoFigureData : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+using analysis::FitReport;
+
+void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize size);
+void draw_jammed_fraction(const FitReport& r, const std::string& path, FigureSize size);
+void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize size);
+void draw_solid_collapse(const FitReport& r, const std::string& path, FigureSize size);
+void draw_coordination(const FitReport& r, const std::string& path, FigureSize size);
+void draw_liquid_collapse(const FitReport& r, const std::string& path, FigureSize size);
+void draw_low_shear(const FitReport& r, const std::string& path, FigureSize size);
+void draw_friction(const FitReport& r, const std::string& path, FigureSize size);
+
+void write_figure(FigureKind kind, const FitReport& r, const std::string& path, FigureSize size = {});
+
+struct WrittenFigures {
+  std::vector<std::string> files;                            // written, in kind order
+  std::vector<std::pair<std::string, std::string>> skipped;  // (kind, why)
+};
+// Every kind into DIR/<file_stem>.<extension>; kinds without data are skipped with the reason.
+WrittenFigures write_all_figures(const FitReport& r, const std::string& dir, FigureSize size = {},
+                                 const std::string& extension = "png");
+
+// Panel grid for n panels: columns, rows.
+std::pair<int, int> panel_grid(std::size_t n);
+
+}  // namespace granular::figures

@@ -1,0 +1,44 @@
+// Flow curves S(rate), one panel per mu, one colour per phi; the solid branch (decreasing
+// rate) solid with filled markers, the liquid branch (increasing rate) dashed with open ones,
+// constant-rate SL runs dotted. The paper's Figs. 2-5.
+#include "figures/figures.hpp"
+#include "figures/labels.hpp"
+
+namespace granular::figures {
+
+void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize size) {
+  if (r.flow_curves.empty()) throw NoFigureData("no flow curves (no SL or sweep runs in the run set)");
+  std::vector<double> mus, phis, rates, S;
+  for (const auto& c : r.flow_curves) {
+    mus.push_back(c.mu);
+    phis.push_back(c.phi);
+    for (const auto& p : c.points) rates.push_back(p.rate), S.push_back(p.S.value);
+  }
+  mus = labels::distinct(mus);
+  phis = labels::distinct(phis);
+  const Axis x = log_axis(rates, "shear rate " + labels::rate), y = log_axis(S, "shear stress S");
+  auto [cols, rows] = panel_grid(mus.size());
+  Canvas cv(path, size, cols, rows);
+  for (double m : mus) {
+    cv.panel(x, y, "flow curves, " + labels::mu_is(m));
+    std::vector<LegendEntry> legend;
+    std::vector<bool> listed(phis.size(), false);
+    for (const auto& c : r.flow_curves) {
+      if (c.mu != m) continue;
+      const std::size_t k = labels::index_of(phis, c.phi);
+      std::vector<double> cx, cy, ce;
+      for (const auto& p : c.points) cx.push_back(p.rate), cy.push_back(p.S.value), ce.push_back(p.S.error);
+      const int colour = Canvas::colour(k);
+      const bool liquid = c.branch == analysis::Branch::liquid;
+      const int style = c.branch == analysis::Branch::solid ? 1 : liquid ? 2 : 3;
+      cv.line(cx, cy, colour, style);
+      cv.points(cx, cy, ce, colour, liquid ? 4 : 0);
+      if (!listed[k]) legend.push_back({labels::phi_is(c.phi), colour, -1, 1}), listed[k] = true;
+    }
+    legend.push_back({"solid branch", 1, 0, 1});
+    legend.push_back({"liquid branch", 1, 4, 2});
+    cv.legend(legend, false, true);
+  }
+}
+
+}  // namespace granular::figures

@@ -1,0 +1,62 @@
+// The liquid-branch (Bagnold) collapse (MODEL.md 6; paper Fig. 12): S / (B_S(mu) rate^2) and
+// P / (B_P(mu) rate^2) against phi_L(mu) - phi on log axes with the fitted C y^-lambda.
+#include <cmath>
+
+#include "figures/figures.hpp"
+#include "figures/labels.hpp"
+
+namespace granular::figures {
+
+namespace {
+const analysis::LiquidPerMu* find(const analysis::LiquidCollapseFit& f, double mu) {
+  for (const auto& m : f.per_mu)
+    if (m.mu == mu) return &m;
+  return nullptr;
+}
+}  // namespace
+
+void draw_liquid_collapse(const FitReport& r, const std::string& path, FigureSize size) {
+  const auto& f = r.liquid;
+  if (f.failure) throw NoFigureData("liquid-branch collapse not fitted: " + *f.failure);
+  if (f.points.empty()) throw NoFigureData("no liquid-branch points");
+  auto scaled = [&](const analysis::LiquidPoint& p, bool S, double v) {
+    const auto* m = find(f, p.mu);
+    const auto& B = S ? m->B_S : m->B_P;
+    return v / ((B ? B->value : 1.0) * p.rate * p.rate);
+  };
+  std::vector<double> ys, ss, ps;
+  for (const auto& p : f.points)
+    if (const auto* m = find(f, p.mu))
+      ys.push_back(m->phi_L.value - p.phi), ss.push_back(scaled(p, true, p.S.value)), ps.push_back(scaled(p, false, p.P.value));
+  Axis x = log_axis(ys, labels::phi + "_L(" + labels::mu + ") - " + labels::phi);
+  Canvas cv(path, size, 2, 1);
+  for (int which = 0; which < 2; ++which) {
+    const bool S = which == 0;
+    cv.panel(x, log_axis(S ? ss : ps, S ? "S / (B_S " + labels::rate + "²)" : "P / (B_P " + labels::rate + "²)"),
+             S ? "liquid branch: S" : "liquid branch: P");
+    std::vector<LegendEntry> legend;
+    for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
+      const auto& m = f.per_mu[k];
+      std::vector<double> px, py, pe;
+      for (const auto& p : f.points)
+        if (p.mu == m.mu) {
+          px.push_back(m.phi_L.value - p.phi);
+          py.push_back(scaled(p, S, S ? p.S.value : p.P.value));
+          pe.push_back(scaled(p, S, S ? p.S.error : p.P.error));
+        }
+      cv.points(px, py, pe, Canvas::colour(k), Canvas::symbol(k));
+      legend.push_back({labels::mu_is(m.mu), Canvas::colour(k), Canvas::symbol(k), 0});
+    }
+    const double C = S ? f.C_S.value : f.C_P.value;
+    std::vector<double> lx, ly;
+    for (int i = 0; i <= 50; ++i) {
+      const double t = std::log10(x.min) + (std::log10(x.max) - std::log10(x.min)) * i / 50.0;
+      lx.push_back(std::pow(10.0, t)), ly.push_back(C * std::pow(lx.back(), -f.lambda.value));
+    }
+    cv.line(lx, ly, 1, 2, 1.5);
+    legend.push_back({fmt::format("{:.3g} x^-{:.2f}", C, f.lambda.value), 1, -1, 2});
+    cv.legend(legend, true, true);
+  }
+}
+
+}  // namespace granular::figures

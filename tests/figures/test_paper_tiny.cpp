@@ -1,0 +1,66 @@
+// `granular paper --scale tiny` end to end (label slow;figures): the tiny plans
+// (data/paper/tiny) run through the farm with the real `granular` binary, then the fit and
+// the figures. Checks the report's structure, that each figure written is a PNG of the
+// requested size, that kinds not written say why, and that a second run resumes (nothing left).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "figures/figure_kind.hpp"
+#include "figures/paper.hpp"
+#include "fixtures.hpp"
+#include "png_image.hpp"
+
+using namespace granular;
+using namespace granular::figures;
+namespace fs = std::filesystem;
+
+TEST(PaperTiny, PlansRunsFitsAndDrawsThenResumes) {
+  const std::string dir = analysis::synth::fresh_dir("paper_tiny");
+  PaperOptions o;
+  o.scale = "tiny";
+  o.dir = dir;
+  o.jobs = 2;
+  o.executable = GRANULAR_BINARY;
+  o.size = {400, 300};
+  o.analysis.fit.bootstrap = 0;
+  const PaperResult r = run_paper(o);
+  ASSERT_EQ(r.farm_status, 0);
+  ASSERT_TRUE(r.fitted);
+  ASSERT_EQ(r.plans.size(), 2u);  // quasistatic, sweep
+  std::size_t runs = 0;
+  for (const auto& p : r.plans) runs += p.runs;
+  EXPECT_EQ(runs, 2u * 3 * 2 + 2u * 3);
+
+  std::ifstream jf(dir + "/fit.json");
+  const auto j = nlohmann::json::parse(jf);
+  for (const char* key : {"inputs", "options", "fits", "per_mu", "not_fitted"}) EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["inputs"]["files"].size(), runs);
+  std::ifstream mf(dir + "/report.md");
+  std::stringstream md;
+  md << mf.rdbuf();
+  EXPECT_EQ(md.str().rfind("# Fit report", 0), 0u);
+
+  // Every kind is either drawn (a PNG of the requested size, embedded in the report) or skipped with a reason.
+  EXPECT_EQ(r.figures.size() + r.skipped.size(), all_figure_kinds().size());
+  for (const auto& [kind, why] : r.skipped) EXPECT_FALSE(why.empty()) << kind;
+  for (const auto& f : r.figures) {
+    SCOPED_TRACE(f);
+    const test::Image img = test::read_png(f);
+    EXPECT_EQ(img.width, 400);
+    EXPECT_EQ(img.height, 300);
+    EXPECT_NE(md.str().find("](" + fs::path(f).filename().string() + ")"), std::string::npos);
+  }
+  // Sweeps and QS runs exist, so these kinds must be there whatever the fits did.
+  for (const char* stem : {"flow_curves", "jammed_fraction", "macroscopic_friction"})
+    EXPECT_TRUE(fs::exists(dir + "/" + stem + ".png")) << stem;
+
+  PaperOptions again = o;
+  again.dry_run = true;
+  const PaperResult resumed = run_paper(again);
+  for (const auto& p : resumed.plans) EXPECT_EQ(p.done, p.runs) << p.plan;
+  fs::remove_all(dir);
+}
