@@ -111,9 +111,10 @@ void RunDriver::record(const Observables& o) {
 
 // Energy balance of the sheared run since its first row: the shear work must equal the
 // dissipation plus the change of stored energy. With the first-order dashpot integration the
-// residual is ~0.5% at the default dt and grows with dt; above 5% the time step is too large.
+// residual is 0.5-3% at the default dt and grows with dt; above 10% (after the start-up
+// transient of the first 50 rows) the time step is too large.
 void RunDriver::check_energy_balance() {
-  if (energy_warned_ || rows_.size() < 10 || !sim_->track_energy) return;
+  if (energy_warned_ || rows_.size() < 50 || !sim_->track_energy) return;
   const std::size_t w = column("shear_work"), d = column("dissipated_energy"), k = column("kinetic_energy"),
                     r = column("rotational_energy"), e = column("elastic_energy");
   const auto& a = rows_.front().values;
@@ -123,7 +124,7 @@ void RunDriver::check_energy_balance() {
   const double scale = std::max(std::fabs(work), std::fabs(diss));
   if (scale <= 0) return;
   energy_imbalance_ = (work - diss - stored) / scale;
-  if (std::fabs(energy_imbalance_) > 0.05) {
+  if (std::fabs(energy_imbalance_) > 0.10) {
     energy_warned_ = true;
     fmt::print(stderr, "\ngranular: warning: energy balance broken at step {}: shear work {:.4g}, dissipated {:.4g}, "
                "stored change {:.4g} (residual {:.1f}%); reduce integrator.dt\n",

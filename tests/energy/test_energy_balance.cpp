@@ -69,6 +69,6 @@ TEST(EnergyBalance, ClosesExactlyWithoutDashpots) {
 TEST(EnergyBalance, BreaksWhenTheTimeStepIsTooLarge) {
   // dt = 0.2 is beyond the explicit tangential-dashpot limit that the config enforces
   // (0.0667 with the defaults): the balance must show it.
-  EXPECT_GT(std::fabs(residual(0.2, 1.0, 2000)), 0.05);
+  EXPECT_GT(std::fabs(residual(0.2, 1.0, 2000)), 0.10);
   EXPECT_THROW(parse_config("[integrator]\ndt = 0.2\n", "test"), ConfigError);
 }
