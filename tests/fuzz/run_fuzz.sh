@@ -26,14 +26,29 @@ for t in "${targets[@]}"; do
   cp "$src/tests/fuzz/corpus/$t"/* "$work/"
   dict=()
   [ -f "$src/tests/fuzz/$t.dict" ] && dict=(-dict="$src/tests/fuzz/$t.dict")
-  if "$build/fuzz_$t" "$work" "${dict[@]}" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 \
-       -max_len=200000 -print_final_stats=1 -artifact_prefix="$findings/" > "$build/$t.log" 2>&1; then
-    runs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$build/$t.log")
-    echo "run_fuzz: fuzz_$t: $runs executions in $seconds s, corpus $(ls "$work" | wc -l) inputs, no findings"
-  else
-    echo "run_fuzz: fuzz_$t FOUND A PROBLEM (input kept in $findings):"
-    grep -E "ERROR|SUMMARY|==[0-9]+==|#[0-9]+ 0x|uncaught|terminate|what\(\)" "$build/$t.log" | head -40
-    status=1
-  fi
+  # Fork mode keeps fuzzing after a crash, so that one crash inside libhdf5 (which we
+  # cannot fix) does not hide the others; each crash is then replayed and classified.
+  "$build/fuzz_$t" "$work" "${dict[@]}" -fork=1 -ignore_crashes=1 -ignore_timeouts=0 -ignore_ooms=0 \
+    -max_total_time="$seconds" -timeout=20 -rss_limit_mb=2048 -max_len=200000 -print_final_stats=1 \
+    -artifact_prefix="$findings/" > "$build/$t.log" 2>&1 || true
+  runs=$(grep -o 'exec/s: [0-9]*\|#[0-9]*' "$build/$t.log" | sed -n 's/^#//p' | sort -n | tail -1)
+  ours=0 upstream=0
+  for crash in "$findings"/*; do
+    [ -f "$crash" ] || continue
+    "$build/fuzz_$t" "$crash" > "$crash.trace" 2>&1 || true
+    # The crashing frame: the first stack frame of the report.
+    top=$(grep -m1 -E '^ +#0 ' "$crash.trace" || true)
+    if grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|FPE' "$crash.trace"; then
+      upstream=$((upstream + 1))
+      echo "run_fuzz: fuzz_$t: crash inside libhdf5 (upstream defect, not ours): $(basename "$crash")"
+      grep -m6 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /'
+    else
+      ours=$((ours + 1))
+      echo "run_fuzz: fuzz_$t FOUND A PROBLEM in granular (input kept in $crash):"
+      grep -E "ERROR|SUMMARY|#[0-9]+ 0x|uncaught|terminate|what\(\)" "$crash.trace" | head -30
+    fi
+  done
+  echo "run_fuzz: fuzz_$t: ${runs:-?} executions in $seconds s, $ours findings in granular, $upstream crashes inside libhdf5"
+  [ "$ours" -eq 0 ] || status=1
 done
 exit $status

@@ -1,0 +1,44 @@
+# Reliability tests (label "reliability"; the long ones also "slow", skip with -LE slow):
+# kill safety, full disk, bad files, determinism with the real binary; the ASan/UBSan and
+# TSan builds and the libFuzzer runs as tests of the main build.
+include(GoogleTest)
+set(RELIABILITY_WORK_DIR ${CMAKE_CURRENT_BINARY_DIR}/work)
+file(MAKE_DIRECTORY ${RELIABILITY_WORK_DIR})
+
+add_library(reliability_support STATIC child_process.cpp file_compare.cpp committed_prefix.cpp kill_harness.cpp)
+target_link_libraries(reliability_support PUBLIC granular_h5md GTest::gtest)
+
+function(reliability_test name labels)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE reliability_support granular_sim GTest::gtest_main)
+  add_dependencies(${name} granular)
+  target_compile_definitions(${name} PRIVATE GRANULAR_EXE="$<TARGET_FILE:granular>"
+                             RELIABILITY_WORK_DIR="${RELIABILITY_WORK_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 30)
+endfunction()
+
+reliability_test(test_kill_run "reliability;slow" test_kill_run.cpp)
+# `granular sweep` exists once cli/ compiles cmd_sweep.cpp (with granular_farm).
+get_target_property(reliability_cli_sources granular SOURCES)
+if("cmd_sweep.cpp" IN_LIST reliability_cli_sources)
+  reliability_test(test_kill_sweep "reliability;slow" test_kill_sweep.cpp)
+  target_link_libraries(test_kill_sweep PRIVATE nlohmann_json::nlohmann_json)
+endif()
+reliability_test(test_full_disk "reliability" test_full_disk.cpp)
+reliability_test(test_bad_files "reliability" test_bad_files.cpp bad_files.cpp)
+reliability_test(test_determinism "reliability" test_determinism.cpp)
+
+# Sanitizers and fuzzing: trees of their own, built and run by a test of the main build
+# (labels "sanitizer"/"fuzz" and "slow"). Not inside a sanitizer tree itself.
+if(NOT GRANULAR_SANITIZE AND NOT GRANULAR_TSAN)
+  add_test(NAME sanitizer_asan_ubsan
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized_tests.sh asan ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/asan)
+  add_test(NAME sanitizer_tsan_force_loop
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized_tests.sh tsan ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/tsan)
+  set_tests_properties(sanitizer_asan_ubsan sanitizer_tsan_force_loop PROPERTIES
+    LABELS "reliability;sanitizer;slow" TIMEOUT 900)
+  set(GRANULAR_FUZZ_SECONDS 30 CACHE STRING "Seconds each libFuzzer target runs in the fuzz test")
+  add_test(NAME fuzz_config_and_h5md_reader
+    COMMAND ${CMAKE_SOURCE_DIR}/tests/fuzz/run_fuzz.sh ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/fuzz ${GRANULAR_FUZZ_SECONDS})
+  set_tests_properties(fuzz_config_and_h5md_reader PROPERTIES LABELS "reliability;fuzz;slow" TIMEOUT 900)
+endif()

@@ -1,0 +1,142 @@
+// Kill safety of `granular run` (issue: reliability): SIGKILL at seeded random moments, then
+// the file must open, hold exactly the committed frames and series rows, and the resumed run
+// must end bit for bit like the uninterrupted one. SIGTERM/SIGINT: checkpoint and exit 3.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "child_process.hpp"
+#include "committed_prefix.hpp"
+#include "file_compare.hpp"
+#include "h5md.hpp"
+#include "kill_harness.hpp"
+
+using namespace granular::reliability;
+namespace fs = std::filesystem;
+
+namespace {
+
+// N = 128, a few thousand steps, a commit every 100 steps: many commits to be killed in.
+const char* kConfig = R"([system]
+N = 128
+phi = 0.84
+seed = 5
+[contact]
+mu = 0.5
+[protocol]
+kind = "sllod"
+shear_rate = 2e-3
+steps = 4000
+warmup_strain = 0.0
+[output]
+series_interval = 20
+snapshot_interval = 500
+checkpoint_interval = 100
+)";
+
+struct RunFixture {
+  fs::path dir;
+  std::string config, reference;
+  explicit RunFixture(const std::string& name) {
+    dir = fs::path(RELIABILITY_WORK_DIR) / name;
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    config = (dir / "run.toml").string();
+    std::ofstream(config) << kConfig;
+    reference = (dir / "reference.h5").string();
+  }
+  std::vector<std::string> run_args(const std::string& out) const {
+    return {GRANULAR_EXE, "run", config, "-o", out, "--threads", "1", "--quiet"};
+  }
+};
+
+}  // namespace
+
+TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
+  RunFixture f("kill_run");
+  const auto t0 = std::chrono::steady_clock::now();
+  const ChildResult ref = run_child(f.run_args(f.reference));
+  const auto span = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
+  ASSERT_TRUE(ref.exited && ref.status == 0) << ref.describe();
+
+  const std::string out = (f.dir / "killed.h5").string();
+  KillPlan plan;
+  plan.argv = f.run_args(out);
+  plan.options.log = (f.dir / "killed.log").string();
+  plan.span = span + std::chrono::milliseconds(20);
+  plan.kills = 14;
+  plan.seed = kill_seed(20261213);
+  std::cout << "kill seed " << plan.seed << ", uninterrupted run " << span.count() << " ms\n";
+
+  std::int64_t last_step = -1;
+  int chains = 0, files_checked = 0, empty = 0;
+  auto after_kill = [&](int) {
+    const Committed c = expect_committed_prefix(out, f.reference);
+    if (c.step < 0) {
+      ++empty;
+      EXPECT_LT(last_step, 0) << "a file with committed work disappeared";
+    } else {
+      ++files_checked;
+    }
+    EXPECT_GE(c.step, last_step) << "a kill lost committed work";
+    last_step = c.step;
+  };
+  auto after_finish = [&]() {
+    const auto diffs = compare_files(f.reference, out, call_attributes());
+    EXPECT_TRUE(diffs.empty()) << "chain " << chains << ": resumed run differs from the uninterrupted one, first: "
+                               << (diffs.empty() ? "" : diffs.front());
+    EXPECT_FALSE(fs::exists(out + ".tmp")) << "a finished run left its commit file behind";
+    ++chains;
+    fs::remove(out);
+    last_step = -1;
+  };
+  const auto events = run_kill_chain(plan, after_kill, after_finish);
+  int kills = 0;
+  for (const auto& e : events) kills += e.killed;
+  std::cout << kills << " kill points, " << files_checked << " files checked, " << empty
+            << " kills before the first commit, " << chains << " chains resumed to the end\n";
+  EXPECT_GE(kills, plan.kills);
+  EXPECT_GE(chains, 1);
+  EXPECT_GT(files_checked, 0);
+}
+
+// SIGTERM and SIGINT finish the current step, write a checkpoint and exit with status 3; the
+// run resumes from exactly that step and ends like the uninterrupted run.
+class StopSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
+  const int sig = GetParam();
+  RunFixture f(std::string("stop_") + (sig == SIGTERM ? "term" : "int"));
+  ASSERT_EQ(run_child(f.run_args(f.reference)).status, 0);
+  const std::string out = (f.dir / "stopped.h5").string();
+  ChildResult r;
+  Committed c;
+  // Signal once the first commit exists, so the stop lands mid-run.
+  {
+    Child child(f.run_args(out), {});
+    while (!fs::exists(out) && !child.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    child.signal(sig);
+    r = child.wait_for(std::chrono::seconds(60));
+  }
+  c = expect_committed_prefix(out, f.reference);
+  if (c.completed) GTEST_SKIP() << "the run finished before the signal arrived";
+  EXPECT_TRUE(r.exited) << r.describe();
+  EXPECT_EQ(r.status, 3) << r.describe();
+  // The checkpoint is at the step the run stopped, not at the last interval commit: in
+  // general not a multiple of checkpoint_interval, and the run continues from it.
+  EXPECT_GT(c.step, 0);
+  const ChildResult resumed = run_child(f.run_args(out));
+  EXPECT_EQ(resumed.status, 0) << resumed.describe();
+  const auto diffs = compare_files(f.reference, out, call_attributes());
+  EXPECT_TRUE(diffs.empty()) << diffs.size() << " differences, first: " << (diffs.empty() ? "" : diffs.front());
+  // A completed run is skipped: the file is not touched.
+  const auto before = fs::last_write_time(out);
+  EXPECT_EQ(run_child(f.run_args(out)).status, 0);
+  EXPECT_EQ(fs::last_write_time(out), before);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGTERM, SIGINT),
+                         [](const auto& info) { return info.param == SIGTERM ? std::string("SIGTERM") : std::string("SIGINT"); });
