@@ -144,7 +144,7 @@ void Canvas::legend(const std::vector<LegendEntry>& entries, bool right, bool to
   const PLINT pos = PL_POSITION_INSIDE | PL_POSITION_VIEWPORT | (right ? PL_POSITION_RIGHT : PL_POSITION_LEFT) |
                     (top ? PL_POSITION_TOP : PL_POSITION_BOTTOM);
   pls_->legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, 0.08, 0, 1, 1, 0, 0, n,
-               opt.data(), 0.8, 0.8, 1.8, 0.0, text_colours.data(), texts.data(), box_colours.data(),
+               opt.data(), 0.8, 0.7, 1.7, 0.0, text_colours.data(), texts.data(), box_colours.data(),
                box_patterns.data(), box_scales.data(), box_widths.data(), line_colours.data(), line_styles.data(),
                line_widths.data(), symbol_colours.data(), symbol_scales.data(), symbol_numbers.data(),
                symbols.data());

@@ -1,7 +1,8 @@
 // The phase diagram (paper Fig. 8): phi_C(mu), phi_S(mu), phi_L(mu) with error bars against
 // mu, over the hysteresis area alpha(mu, phi) as a grey map (white 0, black the largest alpha)
 // with the alpha = alpha_th contour. Each measured (mu, phi) owns the cell between the
-// midpoints to its neighbours; grid points without a sweep count as alpha = 0 for the contour.
+// midpoints to its neighbours (in mu, not beyond the
+// outermost mu measured); grid points without a sweep count as alpha = 0 for the contour.
 #include <algorithm>
 
 #include "figures/figures.hpp"
@@ -40,8 +41,8 @@ void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize 
   }();
   std::vector<double> xr = mus, yr = phis;
   if (!hmu.empty()) {
-    const auto em = edges(hmu), ep = edges(hphi);
-    xr.push_back(em.front()), xr.push_back(em.back()), yr.push_back(ep.front()), yr.push_back(ep.back());
+    const auto ep = edges(hphi);
+    yr.push_back(ep.front()), yr.push_back(ep.back());
   }
   Axis x = linear_axis(xr, "friction coefficient " + labels::mu, 0.03);
   Axis y = linear_axis(yr, "area fraction " + labels::phi, 0.03);
@@ -51,7 +52,10 @@ void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize 
   if (!r.hysteresis.empty()) {
     double alpha_max = 0;
     for (const auto& h : r.hysteresis) alpha_max = std::max(alpha_max, h.alpha.value);
-    const auto em = edges(hmu), ep = edges(hphi);
+    // The mu cells stop at the outermost measured mu: no map is drawn beyond the data.
+    auto em = edges(hmu);
+    em.front() = hmu.front(), em.back() = hmu.back();
+    const auto ep = edges(hphi);
     std::vector<std::vector<double>> grid(hmu.size(), std::vector<double>(hphi.size(), 0.0));
     for (const auto& h : r.hysteresis) {
       const std::size_t i = labels::index_of(hmu, h.mu), j = labels::index_of(hphi, h.phi);

@@ -1,8 +1,11 @@
+# The figure layer's tests. Labels as a directory property (a list given in PROPERTIES keeps
+# only its first element): every test here is "figures", plus "unit" or "slow".
+set_property(DIRECTORY PROPERTY LABELS figures)
 find_package(PNG REQUIRED)
 add_executable(test_figures test_figures.cpp test_figure_kinds.cpp)
 target_include_directories(test_figures PRIVATE ${CMAKE_SOURCE_DIR}/tests/analysis)
 target_link_libraries(test_figures granular_figures granular_h5md PNG::PNG GTest::gtest_main)
-gtest_discover_tests(test_figures PROPERTIES LABELS "unit;figures")
+gtest_discover_tests(test_figures PROPERTIES LABELS unit)
 
 # The pipeline end to end with the real binary (minutes): label slow;figures.
 if(TARGET granular)
@@ -11,5 +14,5 @@ if(TARGET granular)
   target_link_libraries(test_paper_tiny granular_figures granular_h5md PNG::PNG GTest::gtest_main)
   target_compile_definitions(test_paper_tiny PRIVATE GRANULAR_BINARY="$<TARGET_FILE:granular>")
   add_dependencies(test_paper_tiny granular)
-  gtest_discover_tests(test_paper_tiny PROPERTIES LABELS "slow;figures" TIMEOUT 600 DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(test_paper_tiny PROPERTIES LABELS slow TIMEOUT 600 DISCOVERY_TIMEOUT 60)
 endif()

@@ -3,6 +3,7 @@
 // formats follow the extension, kinds without data refuse, and report.md embeds the figures.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -106,6 +107,12 @@ TEST_F(Figures, ReportEmbedsTheFiguresWrittenBesideIt) {
     EXPECT_NE(md.find("](" + f + ")"), std::string::npos) << f << " not embedded";
   }
   fs::remove_all(dir);
+  // For looking at the figures (docs/FIGURES.md): GRANULAR_FIGURES_KEEP=DIR keeps a copy of each.
+  if (const char* keep = std::getenv("GRANULAR_FIGURES_KEEP")) {
+    write_all_figures(*report_, keep, {800, 600});
+    write_figure(FigureKind::phase_diagram, *report_, std::string(keep) + "/phase_diagram.pdf", {560, 420});
+    write_figure(FigureKind::flow_curves, *report_, std::string(keep) + "/flow_curves.svg", {560, 420});
+  }
 }
 
 TEST(FiguresWithoutData, EveryKindRefusesAnEmptyReport) {
