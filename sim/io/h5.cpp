@@ -18,6 +18,10 @@ hsize_t product(const std::vector<hsize_t>& s) {
 void silence_hdf5() {
   static bool done = false;
   if (!done) {
+    // No flush of still-open files at exit: after a failed write (disk full, ulimit -f) the
+    // library's exit handler retries it and crashes. Our commits close their files
+    // explicitly; a file left open is one whose commit failed and is discarded anyway.
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     done = true;
   }
