@@ -12,7 +12,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin lammps
   python3-h5py python3-ase python3-numpy
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev libomp-14-dev
 )
 
 sudo_cmd=()

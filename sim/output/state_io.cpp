@@ -239,11 +239,34 @@ Simulation simulation_from_file(const std::string& path, const RunConfig& config
   Simulation sim(std::move(p), box, simulation_params(config, 1));
   if (r.has_checkpoint()) {
     auto c = r.checkpoint();
-    // Contact history by ids, from the checkpoint's list (memory order there).
-    auto ids = c.integer.at("id");
-    auto start = c.integer.at("list_start");
-    auto partner = c.integer.at("list_partner");
-    auto ut = c.real.at("list_tangential_displacement");
+    // Contact history by ids, from the checkpoint's list (memory order there). A damaged
+    // list is an error naming the file and dataset, not an out-of-range read.
+    auto bad = [&](const char* name, const std::string& why) {
+      return h5::Error(path, std::string("/checkpoint/") + name, why);
+    };
+    auto need_int = [&](const char* name) {
+      auto it = c.integer.find(name);
+      if (it == c.integer.end()) throw bad(name, "integer dataset missing");
+      return it->second;
+    };
+    const auto ids = need_int("id");
+    const auto start = need_int("list_start");
+    const auto partner = need_int("list_partner");
+    const auto ut_it = c.real.find("list_tangential_displacement");
+    if (ut_it == c.real.end()) throw bad("list_tangential_displacement", "dataset missing");
+    const auto& ut = ut_it->second;
+    const std::size_t count = sim.particles().size();
+    const auto nn = static_cast<std::int64_t>(count);
+    if (ids.size() != count) throw bad("id", fmt::format("expected {} ids", count));
+    for (auto id : ids)
+      if (id < 0 || id >= nn) throw bad("id", "id out of range");
+    if (start.size() != count + 1 || start.front() != 0 || start.back() != std::int64_t(partner.size()))
+      throw bad("list_start", "inconsistent with list_partner");
+    for (std::size_t i = 0; i + 1 < start.size(); ++i)
+      if (start[i] > start[i + 1]) throw bad("list_start", "not non-decreasing");
+    if (ut.size() != partner.size()) throw bad("list_tangential_displacement", "length differs from list_partner");
+    for (auto j : partner)
+      if (j < 0 || j >= nn) throw bad("list_partner", "index out of range");
     std::vector<std::int64_t> pairs;
     std::vector<double> hist;
     for (std::size_t i = 0; i + 1 < start.size(); ++i)

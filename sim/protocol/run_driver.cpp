@@ -26,6 +26,8 @@ void install_stop_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A file-size limit (ulimit -f) must make writes fail with a message, not kill the run.
+  signal(SIGXFSZ, SIG_IGN);
 }
 
 bool stop_requested() { return g_stop.load(); }
