@@ -30,7 +30,7 @@ void register_run(CLI::App& app) {
   run->add_option("--set", args->sets, "override a key: section.key=value (repeatable)");
   run->add_option("-o,--output", args->output, "output H5MD file (default: output.file of the config)");
   run->add_option("--threads", args->threads,
-                  "OpenMP threads for the force loop (default: all cores for N >= 4000, else 1)");
+                  "OpenMP threads for the force loop (default 1: the threaded loop does not yet beat one thread, see README)");
   run->add_flag("--quiet", args->quiet, "no progress output");
   run->add_option("--sample", args->sample,
                   "with system.samples = K: run only sample k (0..K-1), e.g. one per cluster job");
@@ -40,7 +40,7 @@ void register_run(CLI::App& app) {
       granular::RunConfig config = granular::load_config(args->config, args->sets);
       granular::RunOptions o;
       o.output = args->output;
-      o.threads = args->threads > 0 ? args->threads : (config.system.N >= 4000 ? omp_get_num_procs() : 1);
+      o.threads = args->threads > 0 ? args->threads : 1;
       o.quiet = args->quiet;
       o.overwrite = args->overwrite;
       o.command_line = granular::cli::g_command_line;
