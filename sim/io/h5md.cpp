@@ -296,7 +296,7 @@ Reader::Reader(const std::string& path) : path_(path), root_(h5::open_file(path,
   auto check1 = [&](const char* name) {
     auto s = all.shape(name);
     if (s.size() != 1 || s[0] != n)
-      throw Error(path_, all.child_path(name), "expected shape [" + std::to_string(n) + "]");
+      throw Error(path_, all.child_path(name), "expected shape [" + std::to_string(n) + "], the length of /particles/all/id");
   };
   check1("diameter");
   check1("mass");
