@@ -56,6 +56,11 @@ ChildRun::ChildRun(const std::string& exe, const std::vector<std::string>& args,
     throw std::runtime_error(std::string("fork failed: ") + std::strerror(errno));
   }
   if (pid_ == 0) {
+    // A process group of its own: when a rank dies, the MPI launcher tears the job down by
+    // process group (SIGTERM then, soon after, SIGKILL), which would kill the run before it
+    // writes its checkpoint. The run learns of its worker's death from the parent-death
+    // signal instead, and the worker forwards SIGINT/SIGTERM itself (request_stop).
+    ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(127);  // the parent died before prctl took effect
     ::signal(SIGINT, SIG_DFL);

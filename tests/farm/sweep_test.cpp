@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include "farm/manifest.hpp"
@@ -107,6 +108,28 @@ void run_serially(const farm::Plan& plan, const farm::PlanRun& r, const fs::path
   ASSERT_EQ(run(a, out.string() + ".log"), 0) << slurp(out.string() + ".log");
 }
 
+// The state letter of /proc/PID/stat ('R', 'S', 'T' stopped, 'Z' zombie), or 0 if gone.
+char process_state(long pid) {
+  std::ifstream stat(fmt::format("/proc/{}/stat", pid));
+  std::string line;
+  if (!std::getline(stat, line)) return 0;
+  const auto close = line.rfind(')');  // the command name may hold spaces
+  return close == std::string::npos || close + 2 >= line.size() ? 0 : line[close + 2];
+}
+
+// Stops a run with SIGSTOP, so that the test decides when it dies instead of racing its
+// end; true if it is now stopped (false: it had already finished).
+bool freeze(long pid) {
+  if (kill(pid_t(pid), SIGSTOP) != 0) return false;
+  for (int i = 0; i < 500; ++i) {
+    const char st = process_state(pid);
+    if (st == 'T' || st == 't') return true;
+    if (st == 0 || st == 'Z' || st == 'X') return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return false;
+}
+
 json manifest(const fs::path& dir) { return json::parse(slurp(dir / "sweep.json")); }
 
 const json& entry(const json& m, const std::string& name) {
@@ -157,37 +180,51 @@ TEST(Sweep, MpiFarmOfSixRunsEqualsTheSerialRuns) {
   EXPECT_EQ(starts[5].second, 200);
 }
 
-// Disabled: failed once in a fresh-clone CI run (second invocation did not finish the set) after
-// passing in earlier runs; timing-dependent, left open in the closing note of issue 7.
-TEST(Sweep, DISABLED_KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
+// The long run is frozen (SIGSTOP) as soon as it has committed its first checkpoint and
+// killed (SIGKILL) once the short runs are done: no race with the run's own end, however
+// loaded the machine is.
+TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
   const fs::path d = fresh("kill_and_resume", 0);
   // One long run (started first) and three short ones that finish while it runs.
-  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 400, 100000]\n";
+  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 400, 200000]\n";
   const farm::Plan plan = farm::load_plan((d / "plan.toml").string());
   const std::string long_run = plan.runs[3].name;
   const fs::path out = d / "out";
   const std::vector<std::string> sweep = {kExe, "sweep", (d / "plan.toml").string(), "-o", out.string(),
                                           "--jobs", "2", "--local"};
   const pid_t farm = spawn(sweep, d / "sweep1.log");
-  // Wait until the short runs are done and the long one has committed its first checkpoint.
-  long victim = 0;
-  for (int i = 0; i < 3000 && victim == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    if (!fs::exists(out / "sweep.json")) continue;
-    json m;
+  auto read_manifest = [&](json& m) {
+    if (!fs::exists(out / "sweep.json")) return false;
     try {
       m = manifest(out);
     } catch (const std::exception&) {
-      continue;  // never expected (atomic writes), but do not fail the wait on it
+      return false;  // never expected (atomic writes), but do not fail the wait on it
     }
-    int done = 0;
-    for (const auto& r : m["runs"]) done += r["state"] == "done";
+    return true;
+  };
+  // Freeze the long run once it has committed its first checkpoint.
+  long victim = 0;
+  for (int i = 0; i < 6000 && victim == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    json m;
+    if (!read_manifest(m)) continue;
     const json& e = entry(m, long_run);
-    if (done == 3 && e["state"] == "running" && fs::exists(out / plan.runs[3].file()))
-      victim = e["attempts"].back()["pid"].get<long>();
+    if (e["state"] != "running" || !fs::exists(out / plan.runs[3].file())) continue;
+    const long pid = e["attempts"].back()["pid"].get<long>();
+    ASSERT_TRUE(freeze(pid)) << "the long run ended before it could be frozen\n" << slurp(d / "sweep1.log");
+    victim = pid;
   }
   ASSERT_GT(victim, 0) << slurp(d / "sweep1.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  // The other worker finishes the three short runs meanwhile.
+  int done = 0;
+  for (int i = 0; i < 12000 && done < 3; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    json m;
+    if (!read_manifest(m)) continue;
+    done = 0;
+    for (const auto& r : m["runs"]) done += r["state"] == "done";
+  }
+  ASSERT_EQ(done, 3) << slurp(d / "sweep1.log");
   ASSERT_EQ(kill(pid_t(victim), SIGKILL), 0);
   EXPECT_EQ(wait_for(farm), 1) << slurp(d / "sweep1.log");  // a run failed
   json m1 = manifest(out);
@@ -223,63 +260,97 @@ TEST(Sweep, DISABLED_KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesT
   expect_same_run((out / plan.runs[3].file()).string(), (d / "serial_long.h5").string());
 }
 
-// Disabled: under heavy machine load the killed rank's orphaned run did not always write its checkpoint
-// before the job ended (seen once in the lead's full run); left open in the closing note of issue 7.
-TEST(Sweep, DISABLED_KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
+// Two long runs on two ranks are frozen (SIGSTOP) until a third rank has done the short runs,
+// then let go (SIGCONT) and one rank is SIGKILLed at once. The launcher then tears down the
+// other ranks by process group (SIGTERM, then SIGKILL after odls_base_sigkill_timeout = 1 s);
+// each run, in a process group of its own, gets SIGTERM (parent death or its worker) but not
+// that SIGKILL, writes its checkpoint, and the same command resumes both.
+TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
   const std::string mpirun = FARM_MPIRUN;
   if (mpirun.empty()) GTEST_SKIP() << "built without MPI";
   const fs::path d = fresh("mpi_rank_killed", 0);
-  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 60000]\n";
+  std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 200000, 200010]\n";
   const farm::Plan plan = farm::load_plan((d / "plan.toml").string());
-  const farm::PlanRun& long_run = plan.runs[2];
+  const std::vector<const farm::PlanRun*> long_runs = {&plan.runs[2], &plan.runs[3]};
   const fs::path out = d / "out";
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  const std::vector<std::string> sweep = {mpirun, "--oversubscribe", "-n", "3", kExe, "sweep",
+  const std::vector<std::string> sweep = {mpirun, "--oversubscribe", "-n", "4", kExe, "sweep",
                                           (d / "plan.toml").string(), "-o", out.string()};
   const pid_t job = spawn(sweep, d / "mpirun1.log");
-  // The rank running the long run: the parent of the run's process, once the short runs
-  // are done and the long one has committed its first checkpoint.
-  pid_t rank = 0;
-  for (int i = 0; i < 3000 && rank == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  std::vector<long> child(2, 0);
+  bool short_done = false;
+  for (int i = 0; i < 12000 && !(child[0] && child[1] && short_done); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     if (!fs::exists(out / "sweep.json")) continue;
-    const json m = manifest(out);
-    if (entry(m, plan.runs[0].name)["state"] != "done" || entry(m, plan.runs[1].name)["state"] != "done") continue;
-    const json& e = entry(m, long_run.name);
-    if (e["state"] != "running" || !fs::exists(out / long_run.file())) continue;
-    std::ifstream stat(fmt::format("/proc/{}/stat", e["attempts"].back()["pid"].get<long>()));
-    std::string pid, comm, st;
-    stat >> pid >> comm >> st >> rank;
+    json m;
+    try {
+      m = manifest(out);
+    } catch (const std::exception&) {
+      continue;
+    }
+    for (std::size_t k = 0; k < 2; ++k) {
+      if (child[k]) continue;
+      const json& e = entry(m, long_runs[k]->name);
+      if (e["state"] != "running" || !fs::exists(out / long_runs[k]->file())) continue;
+      const long pid = e["attempts"].back()["pid"].get<long>();
+      ASSERT_TRUE(freeze(pid)) << "a long run ended before it could be frozen\n" << slurp(d / "mpirun1.log");
+      child[k] = pid;
+    }
+    short_done = entry(m, plan.runs[0].name)["state"] == "done" && entry(m, plan.runs[1].name)["state"] == "done";
   }
-  ASSERT_GT(rank, 0) << slurp(d / "mpirun1.log");
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ASSERT_TRUE(child[0] && child[1] && short_done) << slurp(d / "mpirun1.log");
+  // The rank of the first long run is that run's parent.
+  pid_t rank = 0;
+  {
+    std::ifstream stat(fmt::format("/proc/{}/stat", child[0]));
+    std::string line;
+    std::getline(stat, line);
+    std::istringstream rest(line.substr(line.rfind(')') + 2));
+    std::string st;
+    rest >> st >> rank;
+  }
+  ASSERT_GT(rank, 1);
+  // Let the runs go on, then kill the rank at once (a stopped run whose parent dies would
+  // get SIGHUP: its process group is orphaned). Both are far from their end.
+  for (long c : child) ASSERT_EQ(kill(pid_t(c), SIGCONT), 0);
   ASSERT_EQ(kill(rank, SIGKILL), 0);
   EXPECT_NE(wait_for(job), 0);  // the launcher ends the job
+  for (long c : child) {
+    for (int i = 0; i < 6000 && process_state(c) != 0 && process_state(c) != 'Z'; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ASSERT_TRUE(process_state(c) == 0 || process_state(c) == 'Z') << "an orphaned run did not stop";
+  }
   std::map<std::string, fs::file_time_type> mtimes;
   for (std::size_t k = 0; k < 2; ++k) mtimes[plan.runs[k].name] = fs::last_write_time(out / plan.runs[k].file());
-  {
-    // The run of the dead rank got SIGTERM through its parent-death signal: a checkpoint.
-    const h5md::Reader partial((out / long_run.file()).string());
-    ASSERT_TRUE(partial.has_checkpoint());
-    EXPECT_EQ(partial.attrs("summary").count("completed"), 0u);
-    EXPECT_NE(slurp(out / "logs" / (long_run.name + ".log")).find("checkpoint written"), std::string::npos);
+  for (const auto* r : long_runs) {
+    // The run got SIGTERM through its parent-death signal, not SIGKILL: a checkpoint.
+    const h5md::Reader partial((out / r->file()).string());
+    ASSERT_TRUE(partial.has_checkpoint()) << r->name;
+    EXPECT_EQ(partial.attrs("summary").count("completed"), 0u) << r->name;
+    EXPECT_NE(slurp(out / "logs" / (r->name + ".log")).find("checkpoint written"), std::string::npos) << r->name;
   }
   ASSERT_EQ(run(sweep, d / "mpirun2.log"), 0) << slurp(d / "mpirun2.log");
   const json m = manifest(out);
-  EXPECT_EQ(m["invocations"][1]["runs_to_do"], 1);
+  EXPECT_EQ(m["invocations"][1]["runs_to_do"], 2);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(entry(m, plan.runs[k].name)["attempts"].size(), 1u);
     EXPECT_EQ(fs::last_write_time(out / plan.runs[k].file()), mtimes[plan.runs[k].name]);
   }
-  const json& e = entry(m, long_run.name);
-  EXPECT_EQ(e["state"], "done");
-  ASSERT_EQ(e["attempts"].size(), 2u);
-  EXPECT_TRUE(e["attempts"][0]["lost"].get<bool>());  // its coordinator died with the job
-  EXPECT_TRUE(e["attempts"][1]["resumed"].get<bool>());
-  const h5md::Reader done((out / long_run.file()).string());
-  EXPECT_EQ(done.attrs("summary").at("completed"), 1.0);
-  EXPECT_EQ(done.frame(-1).step, 60000);
+  for (const auto* r : long_runs) {
+    const json& e = entry(m, r->name);
+    EXPECT_EQ(e["state"], "done");
+    ASSERT_EQ(e["attempts"].size(), 2u);
+    if (r == long_runs[0]) EXPECT_TRUE(e["attempts"][0].value("lost", false));
+    // The killed rank's attempt lost its coordinator; the other rank may have reported its
+    // run as interrupted (exit 3) before the launcher's SIGKILL.
+    const json& first = e["attempts"][0];
+    EXPECT_TRUE(first.value("lost", false) || first.value("exit_status", -1) == 3) << first.dump();
+    EXPECT_TRUE(e["attempts"][1]["resumed"].get<bool>());
+    const h5md::Reader done((out / r->file()).string());
+    EXPECT_EQ(done.attrs("summary").at("completed"), 1.0);
+    EXPECT_EQ(done.frame(-1).step, r->config.protocol.steps);
+  }
 }
 
 TEST(Sweep, MalformedPlanIsRejectedBeforeAnythingRuns) {
