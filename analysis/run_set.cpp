@@ -27,6 +27,11 @@ std::vector<std::string> find_run_files(const std::vector<std::string>& paths) {
 
 RunSet read_run_set(const std::vector<std::string>& paths, const ReadOptions& options) {
   RunSet set;
+  // A directory without run files is named too: otherwise `fit DIR` on an empty or wrong
+  // directory could only say that nothing was readable, not where it looked.
+  for (const auto& p : paths)
+    if (fs::is_directory(p) && find_run_files({p}).empty())
+      set.skipped.emplace_back(p, p + ": a directory with no *.h5 run files");
   for (const auto& f : find_run_files(paths)) {
     try {
       RunData d = read_run(f, options);
@@ -34,7 +39,11 @@ RunSet read_run_set(const std::vector<std::string>& paths, const ReadOptions& op
       if (d.qs) set.qs.push_back(*d.qs);
       set.files.push_back(f);
     } catch (const std::exception& e) {
-      set.skipped.emplace_back(f, e.what());
+      // Every reason names its file, whatever threw it (h5::Error and file_error do; a
+      // TOML parse error of the stored config or a standard-library error do not).
+      std::string why = e.what();
+      if (why.find(f) == std::string::npos) why = f + ": " + why;
+      set.skipped.emplace_back(f, why);
     }
   }
   return set;

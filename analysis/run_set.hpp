@@ -14,7 +14,8 @@ struct RunSet {
   std::vector<std::string> files;       // every file read, sorted
   std::vector<StatePoint> points;       // SL, SC and sweep steady states
   std::vector<QsSample> qs;             // quasi-static samples
-  std::vector<std::pair<std::string, std::string>> skipped;  // (file, why) for unreadable files
+  // (path, why) for each unreadable file and each directory without run files; `why` names the path.
+  std::vector<std::pair<std::string, std::string>> skipped;
 };
 
 // Files named directly must exist; directories contribute their *.h5 files (recursively).

@@ -7,7 +7,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
+#include <cstdlib>
+#include <functional>
 #include <map>
+#include <random>
 
 #include "bad_files.hpp"
 #include "child_process.hpp"
@@ -180,17 +184,41 @@ bool has_subcommand(const std::string& name) {
   const Cli c = run_cli({GRANULAR_EXE, "--help"}, fs::path(RELIABILITY_WORK_DIR) / "help.log");
   return c.log.find("\n  " + name + " ") != std::string::npos;
 }
+
+// The variants given to each command: every foreign, version and value variant (few, and
+// each a different failure), and a seeded sample of the large kinds (truncated, corrupted,
+// missing, shape, type, attribute), since one command start costs a process and the reader
+// test above already takes every variant. GRANULAR_BAD_FILES_CLI_ALL=1 gives all of them.
+std::vector<BadFile> cli_sample(const std::vector<BadFile>& bad, std::size_t per_kind, std::uint64_t seed) {
+  if (const char* all = std::getenv("GRANULAR_BAD_FILES_CLI_ALL"); all && std::string(all) == "1") return bad;
+  std::map<std::string, std::vector<BadFile>> by_kind;
+  for (const auto& b : bad) by_kind[b.kind].push_back(b);
+  std::mt19937_64 rng(seed);
+  std::vector<BadFile> sample;
+  for (auto& [kind, list] : by_kind) {
+    const bool every = kind == "foreign" || kind == "version" || kind == "value";
+    if (!every && list.size() > per_kind) {
+      std::shuffle(list.begin(), list.end(), rng);
+      list.resize(per_kind);
+    }
+    sample.insert(sample.end(), list.begin(), list.end());
+  }
+  return sample;
+}
+
 }  // namespace
 
 // The commands users give a file to. A bad file either works (damage the command does not
-// touch), fails the way the good file fails (fit needs more than one run), or fails with a
-// message naming the file; never a signal.
-// Disabled until `granular fit` names the bad file in its error (it says "no readable run file
-// among the given paths"): a real finding, left open in the closing note of issue 9.
-TEST_F(BadFiles, DISABLED_CommandsGiveClearErrorsNeverCrash) {
+// touch), fails the way the good file fails, or fails with a message naming the file; never
+// a signal.
+TEST_F(BadFiles, CommandsGiveClearErrorsNeverCrash) {
   struct Command {
     std::string name;
     std::function<std::vector<std::string>(const std::string&)> argv;
+    // Groups the command never reads: impossible values or another format version there
+    // are not its to refuse. `fit` reads the run parameters, the summary, the series and
+    // the sweep table, never the particle frames or the checkpoint; `render` one frame.
+    std::vector<std::string> unread = {};
   };
   const fs::path out = dir / "cli";
   fs::create_directories(out);
@@ -202,30 +230,34 @@ TEST_F(BadFiles, DISABLED_CommandsGiveClearErrorsNeverCrash) {
   if (has_subcommand("fit"))
     commands.push_back({"fit", [&](const std::string& f) {
                           return std::vector<std::string>{GRANULAR_EXE, "fit", f, "-o", (out / "fit").string()};
-                        }});
+                        }, {"/particles/", "/checkpoint"}});
   if (has_subcommand("render"))
     commands.push_back({"render", [&](const std::string& f) {
+                          // The smallest picture that holds the box and its labels.
                           return std::vector<std::string>{GRANULAR_EXE, "render", f, "-o", (out / "frame.png").string(),
-                                                          "--width", "64", "--height", "64"};
-                        }});
+                                                          "--width", "128", "--height", "128"};
+                        }, {"/checkpoint"}});
+  const std::vector<BadFile> sample = cli_sample(bad, 3, 20261216);
   std::cout << "commands tried:";
   for (const auto& c : commands) std::cout << " '" << c.name << "'";
-  std::cout << "\n";
+  std::cout << " on " << sample.size() << " of the " << bad.size() << " bad files each\n";
   for (const auto& cmd : commands) {
     const Cli on_good = run_cli(cmd.argv(good), out / "good.log");
     ASSERT_TRUE(on_good.result.exited) << cmd.name << " on the good file: " << on_good.result.describe();
     auto good_reason = on_good.log;
     if (auto p = good_reason.find(good); p != std::string::npos) good_reason.erase(p, good.size());
     int worked = 0, refused = 0;
-    for (const auto& b : bad) {
+    for (const auto& b : sample) {
       SCOPED_TRACE(cmd.name + " " + b.kind + " " + b.path + " (" + b.object + ": " + b.detail + ")");
       const Cli c = run_cli(cmd.argv(b.path), out / "bad.log");
       ASSERT_TRUE(c.result.exited) << "crashed: " << c.result.describe() << "\n" << c.log;
       EXPECT_TRUE(c.result.status == 0 || c.result.status == 1) << c.result.describe() << "\n" << c.log;
       if (c.result.status == 0) {
         ++worked;
+        const bool unread = std::any_of(cmd.unread.begin(), cmd.unread.end(),
+                                        [&](const std::string& group) { return b.object.rfind(group, 0) == 0; });
         EXPECT_TRUE(b.kind == "missing" || b.kind == "shape" || b.kind == "type" || b.kind == "corrupted" ||
-                    b.kind == "attribute")
+                    b.kind == "attribute" || unread)
             << "a broken file was used without complaint:\n" << c.log;
         continue;
       }
@@ -236,7 +268,7 @@ TEST_F(BadFiles, DISABLED_CommandsGiveClearErrorsNeverCrash) {
       const bool same_as_good = on_good.result.status != 0 && reason == good_reason;
       EXPECT_TRUE(same_as_good || c.log.find(b.path) != std::string::npos) << "the message must name the file:\n" << c.log;
     }
-    std::cout << cmd.name << ": " << bad.size() << " bad files, " << refused << " refused with a message, " << worked
+    std::cout << cmd.name << ": " << sample.size() << " bad files, " << refused << " refused with a message, " << worked
               << " used (damage it does not read)\n";
   }
 }
