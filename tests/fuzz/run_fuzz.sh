@@ -35,10 +35,15 @@ for t in "${targets[@]}"; do
   ours=0 upstream=0
   for crash in "$findings"/*; do
     [ -f "$crash" ] || continue
-    "$build/fuzz_$t" "$crash" > "$crash.trace" 2>&1 || true
-    # The crashing frame: the first stack frame of the report.
-    top=$(grep -m1 -E '^ +#0 ' "$crash.trace" || true)
-    if grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|FPE' "$crash.trace"; then
+    "$build/fuzz_$t" -timeout=30 "$crash" > "$crash.trace" 2>&1 || true
+    # The crashing frame: the first frame of the report's first stack that is not the
+    # sanitizer runtime or libc (an overflow inside libhdf5 shows as frame #0
+    # __interceptor_memcpy called from libhdf5). Only memory errors whose crashing frame is
+    # inside libhdf5 count as upstream; a trap, an uncaught exception or a leak is ours.
+    top=$(sed -n '/^ *#0 /,/^$/p' "$crash.trace" | grep -E '^ +#[0-9]+ ' |
+          grep -v -E '__interceptor_|__asan|__sanitizer|__ubsan|/libc\.so|libasan|libubsan|\(/[^)]*fuzz_[a-z0-9]*\+0x' |
+          head -1 || true)
+    if grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|heap-use-after-free\|stack-buffer-overflow\|FPE' "$crash.trace"; then
       upstream=$((upstream + 1))
       echo "run_fuzz: fuzz_$t: crash inside libhdf5 (upstream defect, not ours): $(basename "$crash")"
       grep -m6 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /'

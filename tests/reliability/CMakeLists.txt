@@ -1,6 +1,7 @@
-# Reliability tests (label "reliability"; the long ones also "slow", skip with -LE slow):
-# kill safety, full disk, bad files, determinism with the real binary; the ASan/UBSan and
-# TSan builds and the libFuzzer runs as tests of the main build.
+# Reliability tests (label "reliability", all in CI): kill safety (22 seeded SIGKILL points),
+# full disk, bad files, determinism with the real binary. The ASan/UBSan and TSan builds and
+# the libFuzzer runs are tests of the main build too, labelled "slow" (CI runs them through
+# .ci/checks.sh instead).
 include(GoogleTest)
 set(RELIABILITY_WORK_DIR ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${RELIABILITY_WORK_DIR})
@@ -8,28 +9,32 @@ file(MAKE_DIRECTORY ${RELIABILITY_WORK_DIR})
 add_library(reliability_support STATIC child_process.cpp file_compare.cpp committed_prefix.cpp kill_harness.cpp)
 target_link_libraries(reliability_support PUBLIC granular_h5md GTest::gtest)
 
-function(reliability_test name labels)
+function(reliability_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE reliability_support granular_sim GTest::gtest_main)
   add_dependencies(${name} granular)
   target_compile_definitions(${name} PRIVATE GRANULAR_EXE="$<TARGET_FILE:granular>"
                              RELIABILITY_WORK_DIR="${RELIABILITY_WORK_DIR}")
-  gtest_discover_tests(${name} PROPERTIES LABELS "${labels}" DISCOVERY_TIMEOUT 30)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
 
-reliability_test(test_kill_run "reliability;slow" test_kill_run.cpp)
+reliability_test(test_kill_run test_kill_run.cpp)
 # `granular sweep` exists once cli/ compiles cmd_sweep.cpp (with granular_farm).
 get_target_property(reliability_cli_sources granular SOURCES)
 if("cmd_sweep.cpp" IN_LIST reliability_cli_sources)
-  reliability_test(test_kill_sweep "reliability;slow" test_kill_sweep.cpp)
+  reliability_test(test_kill_sweep test_kill_sweep.cpp)
   target_link_libraries(test_kill_sweep PRIVATE nlohmann_json::nlohmann_json)
 endif()
-reliability_test(test_full_disk "reliability" test_full_disk.cpp)
-reliability_test(test_bad_files "reliability" test_bad_files.cpp bad_files.cpp)
-reliability_test(test_determinism "reliability" test_determinism.cpp)
+reliability_test(test_full_disk test_full_disk.cpp)
+reliability_test(test_bad_files test_bad_files.cpp bad_files.cpp)
+reliability_test(test_determinism test_determinism.cpp)
 
 # Sanitizers and fuzzing: trees of their own, built and run by a test of the main build
 # (labels "sanitizer"/"fuzz" and "slow"). Not inside a sanitizer tree itself.
+# gtest_discover_tests keeps only the first item of a LABELS list (CMake 3.25): label the
+# directory, which every test here inherits.
+set_property(DIRECTORY PROPERTY LABELS reliability)
+
 if(NOT GRANULAR_SANITIZE AND NOT GRANULAR_TSAN)
   add_test(NAME sanitizer_asan_ubsan
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_sanitized_tests.sh asan ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/asan)
