@@ -131,18 +131,21 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
   return r;
 }
 
-FitReport run_fit(const std::vector<std::string>& paths, const std::string& report_dir, const AnalysisOptions& o) {
+FitReport read_and_analyze(const std::vector<std::string>& paths, const AnalysisOptions& o) {
   RunSet runs = read_run_set(paths, o.read);
   if (runs.files.empty()) {
     std::string why = "no readable run file among the given paths";
     for (const auto& [f, e] : runs.skipped) why += "\n  " + e;
     throw std::runtime_error(why);
   }
-  FitReport report = analyze(runs, o);
+  return analyze(runs, o);
+}
+
+void write_fit_files(const FitReport& report, const std::string& report_dir) {
   namespace fs = std::filesystem;
   fs::create_directories(report_dir);
   std::vector<std::string> figures;
-  for (const auto& f : o.figures)
+  for (const auto& f : report.options.figures)
     if (fs::exists(fs::path(report_dir) / f)) figures.push_back(f);
   {
     std::ofstream js(fs::path(report_dir) / "fit.json");
@@ -152,6 +155,11 @@ FitReport run_fit(const std::vector<std::string>& paths, const std::string& repo
   std::ofstream md(fs::path(report_dir) / "report.md");
   md << to_markdown(report, figures);
   if (!md) throw std::runtime_error(report_dir + "/report.md: write failed");
+}
+
+FitReport run_fit(const std::vector<std::string>& paths, const std::string& report_dir, const AnalysisOptions& o) {
+  FitReport report = read_and_analyze(paths, o);
+  write_fit_files(report, report_dir);
   return report;
 }
 

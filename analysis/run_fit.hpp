@@ -60,8 +60,12 @@ nlohmann::json to_json(const FitReport& report);
 // `figures_present`: the figure files found beside the report, embedded in order.
 std::string to_markdown(const FitReport& report, const std::vector<std::string>& figures_present);
 
-// Reads RUNS (files or directories), analyses them and writes REPORT_DIR/fit.json and
-// REPORT_DIR/report.md. Throws std::runtime_error when no file could be read.
+// Reads RUNS (files or directories) and analyses them. Throws std::runtime_error when no
+// file could be read.
+FitReport read_and_analyze(const std::vector<std::string>& paths, const AnalysisOptions& options);
+// REPORT_DIR/fit.json and REPORT_DIR/report.md (embedding options.figures found there).
+void write_fit_files(const FitReport& report, const std::string& report_dir);
+// Both of the above.
 FitReport run_fit(const std::vector<std::string>& paths, const std::string& report_dir, const AnalysisOptions& options);
 
 }  // namespace granular::analysis

@@ -8,19 +8,29 @@
 
 #include "analysis/run_fit.hpp"
 #include "commands.hpp"
+#ifdef GRANULAR_HAS_FIGURE
+#include "figures/figures.hpp"
+#endif
 
 void register_fit(CLI::App& app) {
   using namespace granular::analysis;
   struct Args {
     std::vector<std::string> runs;
     std::string out, loss = "huber";
+    bool no_figures = false;
+    int width = 800, height = 600;
     AnalysisOptions options;
   };
   auto a = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "fit", "Fit a run set: flow curves, hysteresis area, phi_C, solid/liquid collapses, low-shear limits");
   sub->add_option("runs", a->runs, "RUNS: H5MD run files, or directories searched recursively for *.h5")->required();
-  sub->add_option("-o,--output", a->out, "REPORT_DIR: receives fit.json and report.md")->required();
+  sub->add_option("-o,--output", a->out, "REPORT_DIR: receives fit.json, report.md and the figures it embeds")->required();
+#ifdef GRANULAR_HAS_FIGURE
+  sub->add_flag("--no-figures", a->no_figures, "write fit.json and report.md only, no PNG figures");
+  sub->add_option("--width", a->width, "figure width in pixels")->capture_default_str()->check(CLI::Range(200, 8000));
+  sub->add_option("--height", a->height, "figure height in pixels")->capture_default_str()->check(CLI::Range(150, 8000));
+#endif
   sub->add_option("--s-threshold", a->options.s_threshold, "S_th: a QS sample is jammed when S > S_th")
       ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--alpha-threshold", a->options.alpha_threshold, "alpha_th of the hysteretic region")
@@ -44,9 +54,22 @@ void register_fit(CLI::App& app) {
     granular::cli::g_action = [a]() -> int {
       AnalysisOptions o = a->options;
       o.fit.loss = a->loss == "none" ? Loss::none : a->loss == "cauchy" ? Loss::cauchy : Loss::huber;
-      FitReport r = run_fit(a->runs, a->out, o);
-      fmt::print("read {} run file(s), skipped {}; wrote {}/fit.json and {}/report.md\n", r.files.size(),
-                 r.skipped.size(), a->out, a->out);
+      FitReport r;
+      std::size_t figures = 0;
+#ifdef GRANULAR_HAS_FIGURE
+      if (!a->no_figures) {
+        const auto f = granular::figures::fit_with_figures(a->runs, a->out, o, {a->width, a->height});
+        r = f.report;
+        figures = f.figures.files.size();
+        for (const auto& [kind, why] : f.figures.skipped) fmt::print("  no {} figure: {}\n", kind, why);
+      } else {
+        r = run_fit(a->runs, a->out, o);
+      }
+#else
+      r = run_fit(a->runs, a->out, o);
+#endif
+      fmt::print("read {} run file(s), skipped {}; wrote {}/fit.json, {}/report.md and {} figure(s)\n", r.files.size(),
+                 r.skipped.size(), a->out, a->out, figures);
       for (const auto& [file, why] : r.skipped) fmt::print("  skipped {}: {}\n", file, why);
       for (const auto& m : r.per_mu) {
         auto show = [](const std::optional<Estimate>& e) {

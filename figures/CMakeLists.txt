@@ -14,6 +14,7 @@ add_library(granular_figures STATIC
   low_shear_figure.cpp
   friction_figure.cpp
   write_figures.cpp
+  fit_report.cpp
   paper.cpp)
 target_include_directories(granular_figures PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(granular_figures PUBLIC granular_analysis PRIVATE PkgConfig::PLPLOT fmt::fmt)

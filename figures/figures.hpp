@@ -40,6 +40,15 @@ struct WrittenFigures {
 WrittenFigures write_all_figures(const FitReport& r, const std::string& dir, FigureSize size = {},
                                  const std::string& extension = "png");
 
+// `granular fit` with figures: reads and analyses RUNS once, writes every figure into DIR
+// (PNG), then DIR/fit.json and DIR/report.md, which embeds them.
+struct FitWithFigures {
+  FitReport report;
+  WrittenFigures figures;
+};
+FitWithFigures fit_with_figures(const std::vector<std::string>& runs, const std::string& dir,
+                                const analysis::AnalysisOptions& options, FigureSize size = {});
+
 // Panel grid for n panels: columns, rows.
 std::pair<int, int> panel_grid(std::size_t n);
 

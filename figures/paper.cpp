@@ -97,13 +97,10 @@ PaperResult run_paper(const PaperOptions& o) {
     if (status == 3) return result;  // interrupted: resume with the same command
   }
 
-  // Figures first, so that report.md (written by run_fit) finds and embeds them.
-  const auto set = analysis::read_run_set({runs_root.string()}, o.analysis.read);
-  const auto report = analysis::analyze(set, o.analysis);
-  const auto written = write_all_figures(report, o.dir, o.size, "png");
-  result.figures = written.files;
-  result.skipped = written.skipped;
-  analysis::run_fit({runs_root.string()}, o.dir, o.analysis);
+  // One read and analysis: the figures, then fit.json and report.md embedding them.
+  const auto fitted = fit_with_figures({runs_root.string()}, o.dir, o.analysis, o.size);
+  result.figures = fitted.figures.files;
+  result.skipped = fitted.figures.skipped;
   result.fitted = true;
   fmt::print("wrote {}/fit.json, {}/report.md and {} figure(s)\n", o.dir, o.dir, result.figures.size());
   for (const auto& [kind, why] : result.skipped) fmt::print("  no {} figure: {}\n", kind, why);

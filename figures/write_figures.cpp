@@ -35,6 +35,7 @@ WrittenFigures write_all_figures(const FitReport& r, const std::string& dir, Fig
       out.files.push_back(path);
     } catch (const NoFigureData& e) {
       out.skipped.emplace_back(cli_name(k), e.what());
+      std::filesystem::remove(path);  // a figure of an earlier fit would be embedded as if current
     }
   }
   return out;

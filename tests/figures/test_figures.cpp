@@ -115,6 +115,41 @@ TEST_F(Figures, ReportEmbedsTheFiguresWrittenBesideIt) {
   }
 }
 
+// What `granular fit` does: one read, every figure, then report.md embedding each of them,
+// with the same numbers as the fit without figures.
+TEST_F(Figures, FitWithFiguresDrawsAndEmbedsEveryKind) {
+  const std::string dir = analysis::synth::fresh_dir("figures_fit");
+  analysis::AnalysisOptions o;
+  o.fit.bootstrap = 0;
+  const FitWithFigures f = fit_with_figures({*runs_dir_}, dir, o, {400, 300});
+  EXPECT_EQ(f.figures.files.size(), all_figure_kinds().size());
+  const std::string md = slurp(dir + "/report.md");
+  for (FigureKind k : all_figure_kinds()) {
+    const std::string png = file_stem(k) + ".png";
+    EXPECT_EQ(test::read_png(dir + "/" + png).width, 400) << png;
+    EXPECT_NE(md.find("](" + png + ")"), std::string::npos) << png << " not embedded";
+  }
+  ASSERT_EQ(f.report.per_mu.size(), report_->per_mu.size());
+  for (std::size_t i = 0; i < f.report.per_mu.size(); ++i) {
+    ASSERT_EQ(bool(f.report.per_mu[i].phi_S), bool(report_->per_mu[i].phi_S));
+    if (f.report.per_mu[i].phi_S) EXPECT_EQ(f.report.per_mu[i].phi_S->value, report_->per_mu[i].phi_S->value);
+  }
+  fs::remove_all(dir);
+}
+
+// A figure left from an earlier fit whose data the new fit lacks is removed, not embedded.
+TEST(FiguresWithoutData, StaleFigureOfAnEarlierFitIsRemoved) {
+  const std::string dir = analysis::synth::fresh_dir("figures_stale");
+  const std::string old = dir + "/" + file_stem(FigureKind::phase_diagram) + ".png";
+  std::ofstream(old) << "an older figure";
+  FitReport empty;
+  empty.solid.failure = "no points";
+  empty.liquid.failure = "no points";
+  write_all_figures(empty, dir);
+  EXPECT_FALSE(fs::exists(old));
+  fs::remove_all(dir);
+}
+
 TEST(FiguresWithoutData, EveryKindRefusesAnEmptyReport) {
   const std::string dir = analysis::synth::fresh_dir("figures_empty");
   FitReport empty;
