@@ -132,7 +132,9 @@ TEST_F(Figures, FitWithFiguresDrawsAndEmbedsEveryKind) {
   ASSERT_EQ(f.report.per_mu.size(), report_->per_mu.size());
   for (std::size_t i = 0; i < f.report.per_mu.size(); ++i) {
     ASSERT_EQ(bool(f.report.per_mu[i].phi_S), bool(report_->per_mu[i].phi_S));
-    if (f.report.per_mu[i].phi_S) EXPECT_EQ(f.report.per_mu[i].phi_S->value, report_->per_mu[i].phi_S->value);
+    if (f.report.per_mu[i].phi_S) {
+      EXPECT_EQ(f.report.per_mu[i].phi_S->value, report_->per_mu[i].phi_S->value);
+    }
   }
   fs::remove_all(dir);
 }
