@@ -22,4 +22,11 @@ void Particles::permute(const std::vector<std::int32_t>& order) {
   }
 }
 
+std::size_t Particles::memory_bytes() const {
+  std::size_t bytes = 0;
+  for (const auto* v : {&x, &y, &ux, &uy, &omega, &fx, &fy, &torque, &radius, &inv_inertia, &disp_x, &disp_y})
+    bytes += v->capacity() * sizeof(double);
+  return bytes + (species.capacity() + id.capacity()) * sizeof(std::int32_t);
+}
+
 }  // namespace granular

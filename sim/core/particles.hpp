@@ -23,6 +23,8 @@ struct Particles {
   void resize(std::size_t n);
   // Reorder every per-particle array: new row k takes old row order[k].
   void permute(const std::vector<std::int32_t>& order);
+  // Bytes held by the per-particle arrays (capacity), for the memory report of the benchmark.
+  std::size_t memory_bytes() const;
 };
 
 }  // namespace granular

@@ -13,13 +13,24 @@ namespace granular {
 // while the affine part moves it by at most |delta strain| (sigma_max + 2 skin). So the list
 // stays valid while 2 max|D| + |delta strain| (sigma_max + 2 skin) < skin.
 bool NeighborList::needs_rebuild(const Particles& p, double strain) const {
-  if (start_.size() != p.size() + 1) return true;
   double max2 = 0.0;
   const std::size_t n = p.size();
   for (std::size_t i = 0; i < n; ++i)
     max2 = std::max(max2, p.disp_x[i] * p.disp_x[i] + p.disp_y[i] * p.disp_y[i]);
+  return needs_rebuild(n, max2, strain);
+}
+
+bool NeighborList::needs_rebuild(std::size_t n, double max_disp2, double strain) const {
+  if (start_.size() != n + 1) return true;
   const double affine = std::fabs(strain - strain_at_build_) * (max_diameter_ + 2.0 * skin_);
-  return 2.0 * std::sqrt(max2) + affine >= skin_;
+  return 2.0 * std::sqrt(max_disp2) + affine >= skin_;
+}
+
+std::size_t NeighborList::memory_bytes() const {
+  const std::size_t ints = start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
+                           old_partner_id_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
+                           order_.capacity() + index_of_id_.capacity();
+  return ints * sizeof(std::int32_t) + (tangential_displacement_.capacity() + old_ut_.capacity()) * sizeof(double);
 }
 
 void NeighborList::save_history(const Particles& p) {
@@ -64,6 +75,13 @@ void NeighborList::restore(const Saved& s) {
   builds_ = s.builds;
   old_partner_id_.clear();
   old_ut_.clear();
+  index_owners();
+}
+
+void NeighborList::index_owners() {
+  owner_.resize(partner_.size());
+  for (std::size_t i = 0; i + 1 < start_.size(); ++i)
+    std::fill(owner_.begin() + start_[i], owner_.begin() + start_[i + 1], static_cast<std::int32_t>(i));
 }
 
 void NeighborList::import_history(const std::vector<std::int64_t>& ids, const std::vector<double>& ut,
@@ -81,6 +99,7 @@ void NeighborList::import_history(const std::vector<std::int64_t>& ids, const st
   }
   start_.clear();  // force a build, which consumes the imported history
   partner_.clear();
+  owner_.clear();
   tangential_displacement_.clear();
 }
 
@@ -214,6 +233,7 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
   std::fill(p.disp_y.begin(), p.disp_y.end(), 0.0);
   strain_at_build_ = strain;
   ++builds_;
+  index_owners();
 }
 
 }  // namespace granular

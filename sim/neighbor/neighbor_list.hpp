@@ -23,10 +23,16 @@ class NeighborList {
   void build(Particles& p, const LeesEdwardsBox& box, double strain);
   // Verlet criterion extended to shear (see .cpp): true when a pair may have entered contact.
   bool needs_rebuild(const Particles& p, double strain) const;
+  // The same, given the largest squared peculiar displacement (computed by the drift).
+  bool needs_rebuild(std::size_t n, double max_disp2, double strain) const;
+  // Bytes held by the list, its history and its scratch (capacity), for the benchmark.
+  std::size_t memory_bytes() const;
 
   std::size_t pair_count() const { return partner_.size(); }
   const std::vector<std::int32_t>& start() const { return start_; }
   const std::vector<std::int32_t>& partner() const { return partner_; }
+  // The owner row of each slot (the CSR row of start()), for loops over all slots at once.
+  const std::vector<std::int32_t>& owner() const { return owner_; }
   std::vector<double>& tangential_displacement() { return tangential_displacement_; }
   const std::vector<double>& tangential_displacement() const { return tangential_displacement_; }
   std::int64_t builds() const { return builds_; }
@@ -51,10 +57,11 @@ class NeighborList {
 
  private:
   void save_history(const Particles& p);
+  void index_owners();
   double skin_ = 0.2, max_diameter_ = 1.0;
   double strain_at_build_ = 0.0;
   std::int64_t builds_ = 0;
-  std::vector<std::int32_t> start_, partner_;
+  std::vector<std::int32_t> start_, partner_, owner_;
   std::vector<double> tangential_displacement_;
   // History carried across a build, as CSR keyed by owner id.
   std::vector<std::int32_t> old_start_, old_partner_id_;
