@@ -5,90 +5,113 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/contact/contact_block.hpp"
+
 namespace granular {
 namespace {
 
-// The loop over owners [begin, end): forces go to (fx, fy, tq), which are the particle
-// arrays for one thread or that thread's private buffer.
+// Sums of one thread, kept in registers by the loop (members of a struct passed by
+// reference would be reloaded after every store through the force pointers, which may alias).
+struct LocalSums {
+  double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0, elastic = 0, dissipated = 0;
+  std::int64_t contacts = 0;
+};
+
+// Where a force on partner j goes: the arrays (fx, fy, tq) for j < direct_end, else a
+// record in `foreign` (a partner owned by another thread, added after a barrier).
+struct Sink {
+  double* fx;
+  double* fy;
+  double* tq;
+  std::size_t direct_end;
+  std::vector<ForeignForce>* foreign;
+};
+
+// The loop over owners [begin, end). The contact law is evaluated a block of slots at a time
+// by contact_block (vectorised, no branch); this loop then adds the slots' forces, in slot
+// order, to the owner's sums and to the partners' arrays: the same additions in the same
+// order as a loop that evaluates each slot in turn and skips non-contacts (their forces are
+// zero, and subtracting +0 changes nothing).
 template <bool kObserve, bool kEnergy>
-void pair_loop(std::size_t begin, std::size_t end, Particles& p, NeighborList& list,
-               const LeesEdwardsBox& box, const ContactParams& law, const ForceRequest& req,
-               double* fx, double* fy, double* tq, ContactSums& sums, std::vector<std::int32_t>* pairs) {
-  const auto& start = list.start();
-  const auto& partner = list.partner();
-  double* ut_slot = list.tangential_displacement().data();
-  const double* x = p.x.data();
-  const double* y = p.y.data();
-  const double* ux = p.ux.data();
-  const double* uy = p.uy.data();
-  const double* om = p.omega.data();
-  const double* rad = p.radius.data();
+void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborList& list,
+               const LeesEdwardsBox& box, const ContactParams& law, const ForceRequest& req, Sink sink,
+               ContactSums& out, std::vector<std::int32_t>* pairs) {
+  const std::int32_t* __restrict start = list.start().data();
+  const std::int32_t* __restrict partner = list.partner().data();
+  double* ut_slot = list.tangential_displacement().data();  // also read by contact_block: no restrict
+  double* __restrict fx = sink.fx;
+  double* __restrict fy = sink.fy;
+  double* __restrict tq = sink.tq;
+  const std::size_t direct_end = sink.direct_end;
+  const SlotInputs in{list.owner().data(), partner, p.x.data(), p.y.data(), p.ux.data(), p.uy.data(),
+                      p.omega.data(), p.radius.data(), list.tangential_displacement().data(), box,
+                      law.kn, law.kt, law.eta_n, law.eta_t, law.mu, req.shear_rate, req.dt,
+                      law.normal_force == NormalForce::clipped, req.update_history};
+  SlotBlock blk;
+  const auto k_last = static_cast<std::size_t>(start[end]);
+  std::size_t kb = static_cast<std::size_t>(start[begin]), kb_end = kb;
+  LocalSums s;
   for (std::size_t i = begin; i < end; ++i) {
-    const double xi = x[i], yi = y[i], uxi = ux[i], uyi = uy[i], wi = om[i], ri = rad[i];
     double fxi = 0, fyi = 0, tqi = 0;
-    for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
+    const auto k_end = static_cast<std::size_t>(start[i + 1]);
+    for (auto k = static_cast<std::size_t>(start[i]); k < k_end; ++k) {
+      if (k == kb_end) {
+        kb = k;
+        kb_end = std::min(k_last, k + kSlotBlock);
+        contact_block(kb, kb_end - kb, in, &blk.v[0][0]);
+      }
+      const std::size_t m = k - kb;
       const auto j = static_cast<std::size_t>(partner[k]);
-      double dx = xi - x[j], dy = yi - y[j];
-      box.minimum_image(dx, dy);
-      const double sigma = ri + rad[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= sigma * sigma) {
-        if constexpr (kEnergy) sums.dissipated += 0.5 * law.kt * ut_slot[k] * ut_slot[k];
-        ut_slot[k] = 0.0;  // contact ended: the history (and its spring energy) is discarded
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const double inv_r = 1.0 / r;
-      const double nx = dx * inv_r, ny = dy * inv_r;
-      const double tx = -ny, ty = nx;
-      const double dvx = uxi - ux[j] + req.shear_rate * dy;
-      const double dvy = uyi - uy[j];
-      const double vn = dvx * nx + dvy * ny;
-      const double vt = dvx * tx + dvy * ty - (ri * wi + rad[j] * om[j]);
-      const double delta = sigma - r;
-      const double ut = ut_slot[k];
-      const ContactForce c = evaluate_contact(law, delta, vn, vt, ut, req.dt);
-      if (req.update_history) ut_slot[k] = c.ut_next;
+      ut_slot[k] = blk.v[kUtNext][m];  // (an in-place update keeps the block loop scalar)
+      const double Fx = blk.v[kFx][m], Fy = blk.v[kFy][m];
       if constexpr (kEnergy) {
-        // Energy leaving the grains, -(F . v_contact) dt, minus what the springs store:
-        // d(k_n delta^2/2) = -k_n delta v_n dt, d(k_t u_t^2/2) = k_t u_t du_t (MODEL.md section 2).
-        const double du = req.update_history ? c.ut_next - ut : 0.0;
-        sums.dissipated += -(c.fn * vn + c.ft * vt) * req.dt + law.kn * delta * vn * req.dt - law.kt * ut * du;
+        s.dissipated += blk.v[kDissipated][m];
+        s.virial_xy += blk.v[kVxy][m];
       }
-      const double Fx = c.fn * nx + c.ft * tx;
-      const double Fy = c.fn * ny + c.ft * ty;
-      if constexpr (kEnergy) sums.virial_xy += dx * Fy;
       fxi += Fx;
       fyi += Fy;
-      tqi -= ri * c.ft;
-      fx[j] -= Fx;
-      fy[j] -= Fy;
-      tq[j] -= rad[j] * c.ft;
+      tqi -= blk.v[kTi][m];
+      if (j < direct_end) [[likely]] {
+        fx[j] -= Fx;
+        fy[j] -= Fy;
+        tq[j] -= blk.v[kTj][m];
+      } else if (blk.v[kContact][m] != 0.0) {
+        sink.foreign->push_back({static_cast<std::int32_t>(j), Fx, Fy, blk.v[kTj][m]});
+      }
       if constexpr (kObserve) {
-        sums.virial_yx += dy * Fx;
-        sums.virial_xx += dx * Fx;
-        sums.virial_yy += dy * Fy;
-        sums.elastic_energy += 0.5 * law.kn * delta * delta + 0.5 * law.kt * ut_slot[k] * ut_slot[k];
-        ++sums.contacts;
-        pairs->push_back(static_cast<std::int32_t>(i));
-        pairs->push_back(static_cast<std::int32_t>(j));
+        if (blk.v[kContact][m] != 0.0) {
+          s.virial_yx += blk.v[kVyx][m];
+          s.virial_xx += blk.v[kVxx][m];
+          s.virial_yy += blk.v[kVyy][m];
+          s.elastic += blk.v[kElastic][m];
+          ++s.contacts;
+          pairs->push_back(static_cast<std::int32_t>(i));
+          pairs->push_back(static_cast<std::int32_t>(j));
+        }
       }
     }
     fx[i] += fxi;
     fy[i] += fyi;
     tq[i] += tqi;
   }
+  out.virial_xy = s.virial_xy;
+  out.virial_xx = s.virial_xx;
+  out.virial_yy = s.virial_yy;
+  out.virial_yx = s.virial_yx;
+  out.elastic_energy = s.elastic;
+  out.dissipated = s.dissipated;
+  out.contacts = s.contacts;
 }
 
-void dispatch(std::size_t begin, std::size_t end, Particles& p, NeighborList& list, const LeesEdwardsBox& box,
-              const ContactParams& law, const ForceRequest& req, double* fx, double* fy, double* tq,
-              ContactSums& sums, std::vector<std::int32_t>* pairs) {
+void dispatch(std::size_t begin, std::size_t end, const Particles& p, NeighborList& list, const LeesEdwardsBox& box,
+              const ContactParams& law, const ForceRequest& req, Sink sink, ContactSums& sums,
+              std::vector<std::int32_t>* pairs) {
   if (req.observe)
-    pair_loop<true, true>(begin, end, p, list, box, law, req, fx, fy, tq, sums, pairs);
+    pair_loop<true, true>(begin, end, p, list, box, law, req, sink, sums, pairs);
   else if (req.energy)
-    pair_loop<false, true>(begin, end, p, list, box, law, req, fx, fy, tq, sums, pairs);
+    pair_loop<false, true>(begin, end, p, list, box, law, req, sink, sums, pairs);
   else
-    pair_loop<false, false>(begin, end, p, list, box, law, req, fx, fy, tq, sums, pairs);
+    pair_loop<false, false>(begin, end, p, list, box, law, req, sink, sums, pairs);
 }
 
 }  // namespace
@@ -101,50 +124,56 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
   if (static_cast<int>(thread_sums_.size()) != threads) {
     thread_sums_.assign(static_cast<std::size_t>(threads), {});
     thread_pairs_.assign(static_cast<std::size_t>(threads), {});
-    thread_force_.assign(static_cast<std::size_t>(threads), {});
+    thread_foreign_.assign(static_cast<std::size_t>(threads), {});
   }
   if (threads == 1) {
     std::fill(p.fx.begin(), p.fx.end(), 0.0);
     std::fill(p.fy.begin(), p.fy.end(), 0.0);
     std::fill(p.torque.begin(), p.torque.end(), 0.0);
     thread_pairs_[0].clear();
-    dispatch(0, n, p, list, box, law, req, p.fx.data(), p.fy.data(), p.torque.data(), total, &thread_pairs_[0]);
+    dispatch(0, n, p, list, box, law, req, Sink{p.fx.data(), p.fy.data(), p.torque.data(), n, nullptr}, total,
+             &thread_pairs_[0]);
   } else {
-    // Each thread owns a contiguous range of owners (balanced by pair count) and a private
-    // force buffer; buffers are summed in thread order, so results are deterministic for a
-    // given thread count.
+    // Owner ranges: thread t owns the rows [b_t, b_{t+1}) (balanced by pair count) and writes
+    // the forces on them directly. Partners are later in memory order (half list), so only
+    // partners beyond the range belong to another thread: a contact's reaction on such a
+    // partner is kept as a record and added by the partner's owner after the barrier, in
+    // thread order. The rows are sorted by cell, so these records are the contacts across
+    // the few cell rows at the ends of each range: no per-thread copy of all N forces, and
+    // the result is deterministic for a given thread count.
     const auto& start = list.start();
     const double pairs_per_thread = double(list.pair_count()) / threads;
+    bounds_.assign(static_cast<std::size_t>(threads) + 1, n);
+    bounds_[0] = 0;
+    for (int k = 1; k < threads; ++k) {
+      const auto target = static_cast<std::int32_t>(pairs_per_thread * k);
+      bounds_[static_cast<std::size_t>(k)] =
+          static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target) - start.begin());
+    }
 #pragma omp parallel num_threads(threads)
     {
-      const int t = omp_get_thread_num();
-      auto lower = [&](int k) -> std::size_t {
-        if (k == 0) return 0;
-        if (k == threads) return n;
-        const auto target = static_cast<std::int32_t>(pairs_per_thread * k);
-        return static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target) - start.begin());
-      };
-      auto& buf = thread_force_[static_cast<std::size_t>(t)];
-      buf.assign(3 * n, 0.0);
-      ContactSums& s = thread_sums_[static_cast<std::size_t>(t)];
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      const std::size_t b = bounds_[t], e = bounds_[t + 1];
+      std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(b), p.fx.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
+      std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(b), p.fy.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
+      std::fill(p.torque.begin() + static_cast<std::ptrdiff_t>(b), p.torque.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
+      ContactSums& s = thread_sums_[t];
       s = {};
-      auto& pr = thread_pairs_[static_cast<std::size_t>(t)];
+      auto& pr = thread_pairs_[t];
       pr.clear();
-      dispatch(lower(t), lower(t + 1), p, list, box, law, req, buf.data(), buf.data() + n, buf.data() + 2 * n, s, &pr);
+      auto& foreign = thread_foreign_[t];
+      foreign.clear();
+      dispatch(b, e, p, list, box, law, req, Sink{p.fx.data(), p.fy.data(), p.torque.data(), e, &foreign}, s, &pr);
 #pragma omp barrier
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        double fx = 0, fy = 0, tq = 0;
-        for (int u = 0; u < threads; ++u) {
-          const auto& b = thread_force_[static_cast<std::size_t>(u)];
-          fx += b[i];
-          fy += b[n + i];
-          tq += b[2 * n + i];
+      // Only threads before t can hold reactions on rows of t (partners follow owners).
+      for (std::size_t u = 0; u < t; ++u)
+        for (const ForeignForce& f : thread_foreign_[u]) {
+          const auto j = static_cast<std::size_t>(f.j);
+          if (j < b || j >= e) continue;
+          p.fx[j] -= f.fx;
+          p.fy[j] -= f.fy;
+          p.torque[j] -= f.tq;
         }
-        p.fx[i] = fx;
-        p.fy[i] = fy;
-        p.torque[i] = tq;
-      }
     }
     for (int u = 0; u < threads; ++u) {
       const ContactSums& s = thread_sums_[static_cast<std::size_t>(u)];
@@ -164,6 +193,14 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
     for (auto v : contact_pairs_) ++contact_count_[static_cast<std::size_t>(v)];
   }
   return total;
+}
+
+std::size_t PairForces::memory_bytes() const {
+  std::size_t bytes = bounds_.capacity() * sizeof(std::size_t) + thread_sums_.capacity() * sizeof(ContactSums) +
+                      (contact_count_.capacity() + contact_pairs_.capacity()) * sizeof(std::int32_t);
+  for (const auto& v : thread_pairs_) bytes += v.capacity() * sizeof(std::int32_t);
+  for (const auto& v : thread_foreign_) bytes += v.capacity() * sizeof(ForeignForce);
+  return bytes;
 }
 
 }  // namespace granular

@@ -21,6 +21,12 @@ struct ContactSums {
   std::int64_t contacts = 0;
 };
 
+// The reaction on a partner owned by another thread, added by that thread after the loop.
+struct ForeignForce {
+  std::int32_t j;
+  double fx, fy, tq;
+};
+
 struct ForceRequest {
   double shear_rate = 0;   // enters the relative velocity across the sheared images
   double dt = 0;           // for the tangential displacement update
@@ -37,9 +43,18 @@ class PairForces {
   // Per-particle number of contacts (delta >= 0) and the contact pairs of the last observed call.
   const std::vector<std::int32_t>& contact_count() const { return contact_count_; }
   const std::vector<std::int32_t>& contact_pairs() const { return contact_pairs_; }
+  // Reactions of the last threaded call that crossed to another thread's rows (0 for one thread).
+  std::size_t foreign_reactions() const {
+    std::size_t c = 0;
+    for (const auto& v : thread_foreign_) c += v.size();
+    return c;
+  }
+  // Bytes held by the scratch buffers (capacity), for the memory report of the benchmark.
+  std::size_t memory_bytes() const;
 
  private:
-  std::vector<std::vector<double>> thread_force_;  // per-thread fx, fy, torque buffers (3N)
+  std::vector<std::size_t> bounds_;                     // owner ranges of the threads
+  std::vector<std::vector<ForeignForce>> thread_foreign_;  // reactions on other threads' rows
   std::vector<ContactSums> thread_sums_;
   std::vector<std::vector<std::int32_t>> thread_pairs_;
   std::vector<std::int32_t> contact_count_, contact_pairs_;
