@@ -27,13 +27,13 @@ void Simulation::rebuild() { list_.build(p_, box_, strain); }
 
 void Simulation::sllod_step(double rate, bool observe) {
   const double dt = params_.dt;
-  sllod_kick(p_, 0.5 * dt, rate, false);
-  const double sum_uxuy = sllod_drift(p_, box_, dt, rate);
+  const DriftSums drift = sllod_kick_drift(p_, box_, dt, rate, params_.threads);
+  const double sum_uxuy = drift.sum_uxuy;
   strain += rate * dt;
   time += dt;
   ++step;
   shear_rate = rate;
-  maybe_rebuild();
+  if (list_.needs_rebuild(p_.size(), drift.max_disp2, strain)) list_.build(p_, box_, strain);
   ForceRequest req{rate, dt, true, observe, track_energy};
   sums_ = forces_.compute(p_, list_, box_, params_.contact, req, params_.threads);
   if (track_energy) {
@@ -41,7 +41,7 @@ void Simulation::sllod_step(double rate, bool observe) {
     shear_work += dt * rate * (-sums_.virial_xy - p_.mass * sum_uxuy);
     dissipated_energy += sums_.dissipated;
   }
-  sllod_kick(p_, 0.5 * dt, rate, true);
+  sllod_kick_second(p_, 0.5 * dt, rate, params_.threads);
 }
 
 void Simulation::refresh_forces(double rate, bool observe) {

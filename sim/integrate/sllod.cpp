@@ -1,0 +1,136 @@
+#include "sim/integrate/sllod.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <vector>
+
+// The per-grain loops have no branch (the wrap is written with selects), so they vectorise;
+// the clones for wider vector units give the same bits: this file is compiled without
+// fused multiply-adds (-ffp-contract=off) and with -fno-trapping-math (both sides of a
+// select may be computed; no value changes), see sim/CMakeLists.txt.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define GRANULAR_VECTOR_CLONES __attribute__((target_clones("arch=x86-64-v4", "avx2", "default")))
+#else
+#define GRANULAR_VECTOR_CLONES
+#endif
+
+namespace granular {
+namespace {
+
+// Rows [begin, end) of thread t out of nt: the static split every pass uses.
+std::size_t thread_row(std::size_t n, int t, int nt) {
+  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+}
+
+struct KickDriftArrays {
+  double *x, *y, *ux, *uy, *om, *dxs, *dys;
+  const double *fx, *fy, *tq, *inv_i;
+};
+
+// Kick, drift and LeesEdwardsBox::wrap_small for rows [begin, end), as selects. The arrays
+// written are restrict parameters: GCC 12 does not vectorise stores through restrict
+// pointers copied out of a struct.
+GRANULAR_VECTOR_CLONES
+void kick_drift_rows(std::size_t begin, std::size_t end, double* __restrict x, double* __restrict y,
+                     double* __restrict ux, double* __restrict uy, double* __restrict om, double* __restrict dxs,
+                     double* __restrict dys, const KickDriftArrays& a, double dt, double shear_rate, double inv_m,
+                     double length, double offset) {
+  const double* __restrict fx = a.fx;
+  const double* __restrict fy = a.fy;
+  const double* __restrict tq = a.tq;
+  const double* __restrict inv_i = a.inv_i;
+  const double half_dt = 0.5 * dt;
+  for (std::size_t i = begin; i < end; ++i) {
+    double uxi = ux[i], uyi = uy[i];
+    uxi += half_dt * (fx[i] * inv_m - shear_rate * uyi);
+    uyi += half_dt * fy[i] * inv_m;
+    om[i] += half_dt * tq[i] * inv_i[i];
+    ux[i] = uxi;
+    uy[i] = uyi;
+    const double dxp = dt * uxi, dyp = dt * uyi;
+    const double xi = x[i] + (dxp + dt * shear_rate * (y[i] + 0.5 * dyp));
+    const double yi = y[i] + dyp;
+    dxs[i] += dxp;
+    dys[i] += dyp;
+    // wrap_small: through the top or bottom (x shifted by the offset), then x at most twice.
+    const bool up = yi >= length, down = yi < 0.0;
+    const double y1 = up ? yi - length : (down ? yi + length : yi);
+    const double x1 = up ? xi - offset : (down ? xi + offset : xi);
+    const double x2 = x1 >= length ? x1 - length : x1;
+    const double x3 = x2 < 0.0 ? x2 + length : x2;
+    x[i] = x3 >= length ? x3 - length : x3;
+    y[i] = y1;
+  }
+}
+
+// Second half kick for rows [begin, end).
+GRANULAR_VECTOR_CLONES
+void kick_second_rows(std::size_t begin, std::size_t end, double* __restrict ux, double* __restrict uy,
+                      double* __restrict om, const KickDriftArrays& a, double half_dt, double shear_rate,
+                      double inv_m) {
+  const double* __restrict fx = a.fx;
+  const double* __restrict fy = a.fy;
+  const double* __restrict tq = a.tq;
+  const double* __restrict inv_i = a.inv_i;
+  for (std::size_t i = begin; i < end; ++i) {
+    uy[i] += half_dt * fy[i] * inv_m;
+    ux[i] += half_dt * (fx[i] * inv_m - shear_rate * uy[i]);
+    om[i] += half_dt * tq[i] * inv_i[i];
+  }
+}
+
+KickDriftArrays arrays(Particles& p) {
+  return {p.x.data(),      p.y.data(),  p.ux.data(), p.uy.data(),     p.omega.data(),      p.disp_x.data(),
+          p.disp_y.data(), p.fx.data(), p.fy.data(), p.torque.data(), p.inv_inertia.data()};
+}
+
+}  // namespace
+
+void sllod_kick_second(Particles& p, double half_dt, double shear_rate, int threads) {
+  const std::size_t n = p.size();
+  const KickDriftArrays a = arrays(p);
+  const double inv_m = 1.0 / p.mass;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    kick_second_rows(thread_row(n, t, nt), thread_row(n, t + 1, nt), a.ux, a.uy, a.om, a, half_dt, shear_rate, inv_m);
+  }
+}
+
+DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate, int threads) {
+  const std::size_t n = p.size();
+  const KickDriftArrays a = arrays(p);
+  const double inv_m = 1.0 / p.mass;
+  box.shear_by(shear_rate * dt);  // the drift does not read the offset; the wrap needs the new one
+  const LeesEdwardsBox b = box;
+  threads = std::max(1, threads);
+  std::vector<DriftSums> part(static_cast<std::size_t>(threads));
+  constexpr std::size_t kChunk = 1024;  // rows per vector pass, re-read from L1 by the sums
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    const std::size_t end = thread_row(n, t + 1, nt);
+    double sum_uxuy = 0.0, max2 = 0.0;
+    for (std::size_t c = thread_row(n, t, nt); c < end; c += kChunk) {
+      const std::size_t c_end = std::min(end, c + kChunk);
+      kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a.dxs, a.dys, a, dt, shear_rate, inv_m, b.length, b.offset);
+      // The ordered sums (one order for every machine), and the rare grain that moved more
+      // than wrap_small handles.
+      for (std::size_t i = c; i < c_end; ++i) {
+        sum_uxuy += a.ux[i] * a.uy[i];
+        max2 = std::max(max2, a.dxs[i] * a.dxs[i] + a.dys[i] * a.dys[i]);
+        if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
+      }
+    }
+    part[static_cast<std::size_t>(t)] = {sum_uxuy, max2};
+  }
+  DriftSums s;
+  for (const DriftSums& q : part) {
+    s.sum_uxuy += q.sum_uxuy;
+    s.max_disp2 = std::max(s.max_disp2, q.max_disp2);
+  }
+  return s;
+}
+
+}  // namespace granular
