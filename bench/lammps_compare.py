@@ -9,6 +9,15 @@ repeats are reported, with particle-steps per second = N * steps / loop time.
 
 Usage: bench/lammps_compare.py [--granular build/granular] [--n 8000] [--phi 0.82] [--mu 1]
           [--rate 1e-4] [--steps 4000] [--repeats 3] [--threads 1 2] [--json OUT.json]
+       bench/lammps_compare.py --scaling 1000 8000 32000 128000 [--particle-steps 2.4e7] ...
+       bench/lammps_compare.py --output-cost [--n 8000 --steps 4000 ...]
+       bench/lammps_compare.py --memory [--n 128000]
+
+--scaling: one thread, granular and LAMMPS at each N (steps = particle-steps / N), with the
+cost per particle-step relative to the first N. --output-cost: `granular run` with the default
+output intervals against the same run with output off. --memory: bytes per particle of the
+state, neighbour list and contact history, counted from vector capacities by
+build/granular_bench after a short run (not the process RSS).
 """
 import argparse
 import json
@@ -22,16 +31,24 @@ import tempfile
 import h5py
 
 
-def granular_run(binary, work, args, extra, threads, out):
-    cmd = [binary, "run", os.path.join(work, "bench.toml"), "-o", out, "--overwrite", "--quiet",
+def granular_run(binary, work, args, extra, threads, out, config="bench.toml"):
+    cmd = [binary, "run", os.path.join(work, config), "-o", out, "--overwrite", "--quiet",
            "--threads", str(threads)] + sum((["--set", s] for s in extra), [])
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with h5py.File(out, "r") as f:
         return float(f["summary"].attrs["particle_steps_per_second"])
 
 
-def lammps_run(work, data, args, ranks):
+def granular_bench(binary, work, init, steps, threads=1, repeats=1):
+    cmd = [binary, os.path.join(work, "bench.toml"), "--set", f"system.initial={init}", "--steps", str(steps),
+           "--threads", str(threads), "--repeats", str(repeats)]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def lammps_run(work, data, args, ranks, steps=None):
     # gran/hooke/history: F_n = kn delta - m_eff gamma_n v_n with m_eff = m/2, so gamma = 2 eta.
+    steps = steps or args.steps
     script = os.path.join(work, "bench.lmp")
     with open(script, "w") as f:
         f.write(f"""dimension 2
@@ -48,8 +65,8 @@ timestep 0.05
 fix 1 all nve/sphere
 fix 2 all enforce2d
 fix 3 all deform 1 xy erate {args.rate} remap v
-thermo {args.steps}
-run {args.steps}
+thermo {steps}
+run {steps}
 """)
     cmd = ["lmp", "-in", script, "-log", "none"]
     if ranks > 1:
@@ -60,6 +77,78 @@ run {args.steps}
         sys.exit("could not parse LAMMPS output:\n" + out[-2000:])
     t, steps, n = float(m.group(1)), int(m.group(2)), int(m.group(3))
     return n * steps / t
+
+
+def write_config(work, args, n, output_default=False):
+    output = "" if output_default else "[output]\nseries_interval = 1000000\ncheckpoint_interval = 1000000000\n"
+    with open(os.path.join(work, "bench.toml" if not output_default else "bench_out.toml"), "w") as f:
+        f.write(f"""[system]
+N = {n}
+phi = {args.phi}
+seed = 1
+[contact]
+mu = {args.mu}
+[integrator]
+dt = 0.05
+skin = {args.skin}
+[protocol]
+shear_rate = {args.rate}
+steps = 1
+warmup_strain = 0
+{output}""")
+
+
+def initial_state(args, work, n):
+    """A relaxed state of N grains from granular, and the same as a LAMMPS data file."""
+    write_config(work, args, n)
+    init = os.path.join(work, f"init{n}.h5")
+    granular_run(args.granular, work, args, [], 1, init)
+    data = os.path.join(work, f"init{n}.data")
+    subprocess.run([args.granular, "export", init, "--format", "lammps-data", "-o", data], check=True,
+                   stdout=subprocess.DEVNULL)
+    return init, data
+
+
+def bench_binary(args):
+    return os.path.join(os.path.dirname(os.path.abspath(args.granular)), "granular_bench")
+
+
+def scaling(args, work):
+    rows = []
+    print(f"N-scaling, 1 thread / 1 rank, phi={args.phi} mu={args.mu} rate={args.rate}, "
+          f"{args.particle_steps:.3g} particle-steps per run, medians of {args.repeats}", flush=True)
+    print(f"{'N':>8} {'steps':>6} {'granular ps/s':>14} {'ns/ps':>7} {'rel.':>6} {'LAMMPS ps/s':>12} {'ratio':>6} {'bytes/particle':>15}")
+    for n in args.scaling:
+        init, data = initial_state(args, work, n)
+        steps = max(100, int(round(args.particle_steps / n)))
+        extra = [f"system.initial={init}", f"protocol.steps={steps}"]
+        ours, theirs = [], []
+        for _ in range(args.repeats):
+            ours.append(granular_run(args.granular, work, args, extra, 1, os.path.join(work, "run.h5")))
+            theirs.append(lammps_run(work, data, args, 1, steps))
+        g, l = statistics.median(ours), statistics.median(theirs)
+        mem = granular_bench(bench_binary(args), work, init, min(steps, 200))["bytes_per_particle"]["total"]
+        rows.append({"N": n, "steps": steps, "granular": g, "lammps": l, "ratio": g / l, "bytes_per_particle": mem,
+                     "granular_all": ours, "lammps_all": theirs})
+        rel = (1 / g) / (1 / rows[0]["granular"])
+        print(f"{n:>8} {steps:>6} {g:>14.3e} {1e9 / g:>7.1f} {rel:>6.2f} {l:>12.3e} {g / l:>6.2f} {mem:>15.1f}", flush=True)
+    costs = [1 / r["granular"] for r in rows]
+    print(f"cost per particle-step: max/min = {max(costs) / min(costs):.2f} over N = {args.scaling[0]}..{args.scaling[-1]}")
+    return rows
+
+
+def output_cost(args, work):
+    init, _ = initial_state(args, work, args.n)
+    write_config(work, args, args.n, output_default=True)
+    extra = [f"system.initial={init}", f"protocol.steps={args.steps}"]
+    off, on = [], []
+    for _ in range(args.repeats):
+        off.append(granular_run(args.granular, work, args, extra, 1, os.path.join(work, "run.h5")))
+        on.append(granular_run(args.granular, work, args, extra, 1, os.path.join(work, "run_out.h5"), "bench_out.toml"))
+    o, d = statistics.median(off), statistics.median(on)
+    print(f"N={args.n} steps={args.steps}: output off {o:.3e}, default output intervals {d:.3e} particle-steps/s; "
+          f"output costs {100 * (o / d - 1):.1f}% of run time (medians of {args.repeats})")
+    return {"off": o, "default": d, "cost_percent": 100 * (o / d - 1), "off_all": off, "default_all": on}
 
 
 def main():
@@ -73,32 +162,33 @@ def main():
     ap.add_argument("--steps", type=int, default=4000)
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--threads", type=int, nargs="+", default=[1, 2])
+    ap.add_argument("--scaling", type=int, nargs="+", help="N-scaling mode: these N, one thread")
+    ap.add_argument("--particle-steps", type=float, default=2.4e7, help="work per run in --scaling mode")
+    ap.add_argument("--output-cost", action="store_true", help="default output intervals against output off")
+    ap.add_argument("--memory", action="store_true", help="bytes per particle at --n")
     ap.add_argument("--json")
     args = ap.parse_args()
     work = tempfile.mkdtemp(prefix="granular-bench-")
-    with open(os.path.join(work, "bench.toml"), "w") as f:
-        f.write(f"""[system]
-N = {args.n}
-phi = {args.phi}
-seed = 1
-[contact]
-mu = {args.mu}
-[integrator]
-dt = 0.05
-skin = {args.skin}
-[protocol]
-shear_rate = {args.rate}
-steps = 1
-warmup_strain = 0
-[output]
-series_interval = 1000000
-checkpoint_interval = 1000000000
-""")
-    init = os.path.join(work, "init.h5")
-    granular_run(args.granular, work, args, [], 1, init)
-    data = os.path.join(work, "init.data")
-    subprocess.run([args.granular, "export", init, "--format", "lammps-data", "-o", data], check=True,
-                   stdout=subprocess.DEVNULL)
+    if args.scaling:
+        result = {"scaling": scaling(args, work)}
+    elif args.output_cost:
+        result = {"output_cost": output_cost(args, work)}
+    elif args.memory:
+        init, _ = initial_state(args, work, args.n)
+        b = granular_bench(bench_binary(args), work, init, 200)
+        print(f"N={args.n}: bytes per particle (vector capacities after 200 steps): " +
+              ", ".join(f"{k} {v:.1f}" for k, v in b["bytes_per_particle"].items()) +
+              f"; {b['pairs_per_particle']:.2f} list pairs per particle")
+        result = {"memory": b}
+    else:
+        result = {"results": compare(args, work)}
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"args": vars(args), **result}, f, indent=1)
+
+
+def compare(args, work):
+    init, data = initial_state(args, work, args.n)
     extra = [f"system.initial={init}", f"protocol.steps={args.steps}"]
     results = {}
     for threads in args.threads:
@@ -113,9 +203,7 @@ checkpoint_interval = 1000000000
               f"(medians of {args.repeats})", flush=True)
     if 1 in results and 2 in results:
         print(f"granular 2-thread speed-up: {results[2]['granular'] / results[1]['granular']:.2f}x")
-    if args.json:
-        with open(args.json, "w") as f:
-            json.dump({"args": vars(args), "results": results}, f, indent=1)
+    return results
 
 
 if __name__ == "__main__":
