@@ -128,7 +128,7 @@ json to_json(const FitReport& r) {
   j["hysteresis"] = json::array();
   for (const auto& h : r.hysteresis)
     j["hysteresis"].push_back({{"mu", h.mu}, {"phi", h.phi}, {"alpha", est(h.alpha)}, {"G1", h.G1}, {"G2", h.G2},
-                               {"rates", h.rates}, {"hysteretic", h.hysteretic}});
+                               {"rates", h.rates}, {"samples", h.samples}, {"hysteretic", h.hysteretic}});
   j["flow_curves"] = json::array();
   for (const auto& c : r.flow_curves) {
     json e = {{"mu", c.mu}, {"phi", c.phi}, {"branch", name_of(c.branch)}, {"points", json::array()}};

@@ -65,10 +65,10 @@ std::string to_markdown(const FitReport& r, const std::vector<std::string>& figu
   liquid_row("liquid branch, lambda = 4", r.liquid_fixed);
 
   if (!r.hysteresis.empty()) {
-    md << "\n## Hysteresis area\n\n| mu | phi | alpha | G range | hysteretic (alpha > alpha_th) |\n|---|---|---|---|---|\n";
+    md << "\n## Hysteresis area\n\n| mu | phi | alpha | sweeps | G range | hysteretic (alpha > alpha_th) |\n|---|---|---|---|---|---|\n";
     for (const auto& h : r.hysteresis)
-      md << fmt::format("| {:g} | {:g} | {} | [{:.3g}, {:.3g}] | {} |\n", h.mu, h.phi, fmt_est(h.alpha), h.G1, h.G2,
-                        h.hysteretic ? "yes" : "no");
+      md << fmt::format("| {:g} | {:g} | {} | {} | [{:.3g}, {:.3g}] | {} |\n", h.mu, h.phi, fmt_est(h.alpha), h.samples,
+                        h.G1, h.G2, h.hysteretic ? "yes" : "no");
   }
   if (!r.low_shear.empty()) {
     md << "\n## Low-shear limits\n\n| mu | phi | S (SL) | S (QS) | S (SC) | P (SL) | P (QS) | P (SC) |\n|---|---|---|---|---|---|---|---|\n";

@@ -37,7 +37,7 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
     if (s.branch != Branch::solid) continue;
     for (const auto& l : r.flow_curves) {
       if (l.branch != Branch::liquid || l.mu != s.mu || l.phi != s.phi) continue;
-      auto h = hysteresis_area(s, l, o.alpha_threshold);
+      auto h = hysteresis_area_over_samples(s, l, o.alpha_threshold);
       if (h.area) r.hysteresis.push_back(*h.area);
       else r.not_fitted.push_back({fmt::format("alpha(phi={:g})", s.phi), s.mu, h.reason});
     }

@@ -71,3 +71,48 @@ TEST(Hysteresis, TooFewCommonRatesIsRefusedWithAReason) {
   EXPECT_FALSE(h.area);
   EXPECT_NE(h.reason.find("at least 2"), std::string::npos);
 }
+
+namespace {
+FlowCurve from_file(FlowCurve c, const std::string& file) {
+  for (auto& p : c.points) p.file = file;
+  return c;
+}
+FlowCurve merged(const FlowCurve& a, const FlowCurve& b) {
+  FlowCurve c = a;
+  c.points.insert(c.points.end(), b.points.begin(), b.points.end());
+  return c;
+}
+}  // namespace
+
+// Two sweeps at one (mu, phi): one loops (alpha = 4, as above), the other does not (both
+// branches jammed). Each sweep's area, then the mean 2, with the seed-to-seed scatter in
+// its error: s = 2 sqrt(2), s / sqrt(2) = 2.
+TEST(Hysteresis, SamplesAreAveragedSweepBySweep) {
+  const FlowCurve loop_s = from_file(branch(Branch::solid, 0.01, nullptr), "a.h5");
+  const FlowCurve loop_l = from_file(branch(Branch::liquid, 0.01, nullptr), "a.h5");
+  const FlowCurve flat_s = from_file(branch(Branch::solid, 0.01, nullptr), "b.h5");
+  const FlowCurve flat_l = from_file(branch(Branch::solid, 0.01, nullptr), "b.h5");
+  auto h = hysteresis_area_over_samples(merged(loop_s, flat_s), merged(loop_l, flat_l));
+  ASSERT_TRUE(h.area) << h.reason;
+  EXPECT_EQ(h.area->samples, 2);
+  EXPECT_NEAR(h.area->alpha.value, 2.0, 1e-9);
+  EXPECT_NEAR(h.area->alpha.error, 2.0, 0.01);
+  EXPECT_TRUE(h.area->hysteretic);
+  EXPECT_EQ(h.area->rates, 21);
+  // One sweep: the same as hysteresis_area.
+  auto one = hysteresis_area_over_samples(loop_s, loop_l);
+  auto ref = hysteresis_area(loop_s, loop_l);
+  ASSERT_TRUE(one.area && ref.area);
+  EXPECT_EQ(one.area->alpha.value, ref.area->alpha.value);
+  EXPECT_EQ(one.area->alpha.error, ref.area->alpha.error);
+  EXPECT_EQ(one.area->samples, 1);
+}
+
+// A solid branch whose sweep has no liquid branch is not paired with another sweep's.
+TEST(Hysteresis, BranchesArePairedWithinOneSweepOnly) {
+  const FlowCurve s = from_file(branch(Branch::solid, 0.01, nullptr), "a.h5");
+  const FlowCurve l = from_file(branch(Branch::liquid, 0.01, nullptr), "b.h5");
+  auto h = hysteresis_area_over_samples(s, l);
+  EXPECT_FALSE(h.area);
+  EXPECT_NE(h.reason.find("a.h5"), std::string::npos) << h.reason;
+}
