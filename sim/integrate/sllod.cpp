@@ -91,7 +91,11 @@ void sllod_kick_second(Particles& p, double half_dt, double shear_rate, int thre
   const std::size_t n = p.size();
   const KickDriftArrays a = arrays(p);
   const double inv_m = 1.0 / p.mass;
-#pragma omp parallel num_threads(threads) if (threads > 1)
+  if (threads <= 1) {  // no parallel region at all: its fixed cost shows at small N
+    kick_second_rows(0, n, a.ux, a.uy, a.om, a, half_dt, shear_rate, inv_m);
+    return;
+  }
+#pragma omp parallel num_threads(threads)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
     kick_second_rows(thread_row(n, t, nt), thread_row(n, t + 1, nt), a.ux, a.uy, a.om, a, half_dt, shear_rate, inv_m);
@@ -104,26 +108,28 @@ DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double 
   const double inv_m = 1.0 / p.mass;
   box.shear_by(shear_rate * dt);  // the drift does not read the offset; the wrap needs the new one
   const LeesEdwardsBox b = box;
-  threads = std::max(1, threads);
-  std::vector<DriftSums> part(static_cast<std::size_t>(threads));
-  constexpr std::size_t kChunk = 1024;  // rows per vector pass, re-read from L1 by the sums
-#pragma omp parallel num_threads(threads) if (threads > 1)
-  {
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    const std::size_t end = thread_row(n, t + 1, nt);
-    double sum_uxuy = 0.0, max2 = 0.0;
-    for (std::size_t c = thread_row(n, t, nt); c < end; c += kChunk) {
+  // Rows [begin, end) in chunks: the vector pass, then the ordered sums (one order on every
+  // machine) and the rare grain that moved more than wrap_small handles, from L1.
+  auto rows = [&](std::size_t begin, std::size_t end) {
+    constexpr std::size_t kChunk = 1024;
+    DriftSums s;
+    for (std::size_t c = begin; c < end; c += kChunk) {
       const std::size_t c_end = std::min(end, c + kChunk);
       kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a.dxs, a.dys, a, dt, shear_rate, inv_m, b.length, b.offset);
-      // The ordered sums (one order for every machine), and the rare grain that moved more
-      // than wrap_small handles.
       for (std::size_t i = c; i < c_end; ++i) {
-        sum_uxuy += a.ux[i] * a.uy[i];
-        max2 = std::max(max2, a.dxs[i] * a.dxs[i] + a.dys[i] * a.dys[i]);
+        s.sum_uxuy += a.ux[i] * a.uy[i];
+        s.max_disp2 = std::max(s.max_disp2, a.dxs[i] * a.dxs[i] + a.dys[i] * a.dys[i]);
         if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
       }
     }
-    part[static_cast<std::size_t>(t)] = {sum_uxuy, max2};
+    return s;
+  };
+  if (threads <= 1) return rows(0, n);
+  std::vector<DriftSums> part(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    part[static_cast<std::size_t>(t)] = rows(thread_row(n, t, nt), thread_row(n, t + 1, nt));
   }
   DriftSums s;
   for (const DriftSums& q : part) {
