@@ -28,6 +28,7 @@ endif()
 reliability_test(test_full_disk test_full_disk.cpp)
 reliability_test(test_bad_files test_bad_files.cpp bad_files.cpp)
 reliability_test(test_determinism test_determinism.cpp)
+reliability_test(test_resume_at_end test_resume_at_end.cpp)
 
 # Sanitizers and fuzzing: trees of their own, built and run by a test of the main build
 # (labels "sanitizer"/"fuzz" and "slow"). Not inside a sanitizer tree itself.
