@@ -4,6 +4,7 @@
 // --set system.initial=BAD`, `granular fit BAD` and `granular render BAD` must end with a
 // clear message naming the file, never with a crash.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -97,7 +98,10 @@ class BadFiles : public ::testing::Test {
   static inline std::string good, config;
   static inline std::vector<BadFile> bad;
   static void SetUpTestSuite() {
-    dir = fs::path(RELIABILITY_WORK_DIR) / "bad_files";
+    // One directory per process: ctest -j runs each test of this suite as a process of its
+    // own, and a shared directory was cleared by one while another read it (its tests then
+    // reported "skipped", which ctest counts as passed).
+    dir = fs::path(RELIABILITY_WORK_DIR) / ("bad_files_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir / "variants");
     config = (dir / "run.toml").string();
@@ -106,6 +110,10 @@ class BadFiles : public ::testing::Test {
     const ChildResult r = run_child({GRANULAR_EXE, "run", config, "-o", good, "--quiet"});
     ASSERT_EQ(r.status, 0) << r.describe();
     bad = make_bad_files(good, (dir / "variants").string(), 20261215);
+  }
+  // 650 variants of ~100 kB each: not left behind by every run (kept when a test failed).
+  static void TearDownTestSuite() {
+    if (!::testing::UnitTest::GetInstance()->Failed()) fs::remove_all(dir);
   }
 };
 

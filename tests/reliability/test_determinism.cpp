@@ -88,7 +88,10 @@ TEST(ThreadCounts, AgreeWithinRoundOffOverAShortRun) {
   const auto f1 = r1.frame(-1);
   for (int threads : {2, 4}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
-    h5md::Reader rt(run_in(dir / ("t" + std::to_string(threads)), dir / "run.toml", threads));
+    // (appended, not "t" + to_string: GCC 12 warns falsely on that, -Wrestrict, its bug 105329)
+    std::string name = "t";
+    name += std::to_string(threads);
+    h5md::Reader rt(run_in(dir / name, dir / "run.toml", threads));
     const auto ft = rt.frame(-1);
     ASSERT_EQ(ft.step, f1.step);
     // Positions of order L ~ 20: round-off of the sums, grown over 300 steps, stays tiny.
