@@ -27,7 +27,11 @@ void register_paper(CLI::App& app) {
   sub->add_option("--bootstrap", o->analysis.fit.bootstrap, "bootstrap replicates of the fits")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_flag("--tie-phi-s0", o->analysis.tie_phi_S0, "hold phi_S(0) = phi_C(0), as the paper does");
-  sub->callback([o, size] {
+  auto s_th = sub->add_option("--s-threshold", o->analysis.s_threshold,
+                              "S_th of the jammed fraction (default: the scale's analysis.toml, else 1e-7)")
+                  ->check(CLI::PositiveNumber);
+  sub->callback([o, size, s_th] {
+    o->s_threshold_given = s_th->count() > 0;
     granular::cli::g_action = [o, size]() -> int {
       const auto x = size->find_first_of("xX");
       if (x == std::string::npos) throw std::runtime_error("--size: expected WIDTHxHEIGHT");

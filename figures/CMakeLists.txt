@@ -17,7 +17,7 @@ add_library(granular_figures STATIC
   fit_report.cpp
   paper.cpp)
 target_include_directories(granular_figures PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(granular_figures PUBLIC granular_analysis PRIVATE PkgConfig::PLPLOT fmt::fmt)
+target_link_libraries(granular_figures PUBLIC granular_analysis PRIVATE PkgConfig::PLPLOT PkgConfig::TOMLPP fmt::fmt)
 # The plans of `granular paper --scale` (overridable with --plans).
 target_compile_definitions(granular_figures PRIVATE GRANULAR_PAPER_PLANS="${CMAKE_SOURCE_DIR}/data/paper")
 if(TARGET granular_farm)

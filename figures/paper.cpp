@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <toml++/toml.h>
 
 #include "figures/figures.hpp"
 
@@ -42,9 +43,32 @@ std::vector<std::string> scale_plans(const std::string& plans_root, const std::s
   return plans;
 }
 
+void apply_scale_analysis(const std::string& plans_root, const std::string& scale, analysis::AnalysisOptions& a,
+                          bool s_threshold_given) {
+  const fs::path file = fs::path(plans_root.empty() ? default_plans_root() : plans_root) / scale / "analysis.toml";
+  if (!fs::exists(file)) return;
+  toml::table t;
+  try {
+    t = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(fmt::format("{}: {}", file.string(), e.description()));
+  }
+  for (const auto& [key, value] : t) {
+    const std::string k(key.str());
+    if (k != "s_threshold" && k != "alpha_threshold")
+      throw std::runtime_error(fmt::format("{}: unknown key '{}' (known: s_threshold, alpha_threshold)", file.string(), k));
+    const auto v = value.value<double>();
+    if (!v || !(*v > 0)) throw std::runtime_error(fmt::format("{}: {} must be a positive number", file.string(), k));
+    if (k == "s_threshold" && !s_threshold_given) a.s_threshold = *v;
+    if (k == "alpha_threshold") a.alpha_threshold = *v;
+  }
+}
+
 #ifdef GRANULAR_FIGURES_HAVE_FARM
-PaperResult run_paper(const PaperOptions& o) {
+PaperResult run_paper(const PaperOptions& options) {
   PaperResult result;
+  PaperOptions o = options;
+  apply_scale_analysis(o.plans_root, o.scale, o.analysis, o.s_threshold_given);  // before anything runs
   const auto plan_files = scale_plans(o.plans_root, o.scale);
   std::vector<farm::Plan> plans;
   for (const auto& f : plan_files) plans.push_back(farm::load_plan(f));  // validates every run first
@@ -77,6 +101,7 @@ PaperResult run_paper(const PaperOptions& o) {
                s.runs, s.done, s.protocol, c0.system.N, s.particle_steps, s.core_hours, s.speed);
     result.plans.push_back(s);
   }
+  fmt::print("analysis: S_th = {:g}, alpha_th = {:g}\n", o.analysis.s_threshold, o.analysis.alpha_threshold);
   const int jobs = std::max(1, o.jobs);
   fmt::print("total {:.3g} core-hours, {:.3g} left: about {:.3g} h of wall time with {} job(s) of {} thread(s)\n", total,
              left, left / jobs, jobs, o.threads);

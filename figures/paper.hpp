@@ -22,6 +22,7 @@ struct PaperOptions {
   bool dry_run = false;       // print the plan and its cost, run nothing
   FigureSize size{800, 600};
   analysis::AnalysisOptions analysis;
+  bool s_threshold_given = false;  // --s-threshold: overrides the scale's analysis.toml
   std::string command_line;
 };
 
@@ -42,6 +43,12 @@ struct PaperResult {
 // The plan files of a scale, sorted; throws std::runtime_error when the folder has none.
 std::vector<std::string> scale_plans(const std::string& plans_root, const std::string& scale);
 std::string default_plans_root();
+
+// The scale's own analysis settings, `<plans_root>/<scale>/analysis.toml` (optional): keys
+// s_threshold and alpha_threshold (positive numbers; any other key is an error). An
+// s_threshold given on the command line wins.
+void apply_scale_analysis(const std::string& plans_root, const std::string& scale, analysis::AnalysisOptions& a,
+                          bool s_threshold_given);
 
 // Prints progress to stdout. A failing run does not stop the pipeline: what finished is fitted
 // (farm_status says so, and the exit status of `granular paper` is the farm's).
