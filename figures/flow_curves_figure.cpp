@@ -4,6 +4,9 @@
 #include "figures/figures.hpp"
 #include "figures/labels.hpp"
 
+#include <map>
+#include <string>
+
 namespace granular::figures {
 
 void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize size) {
@@ -26,13 +29,19 @@ void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize si
     for (const auto& c : r.flow_curves) {
       if (c.mu != m) continue;
       const std::size_t k = labels::index_of(phis, c.phi);
-      std::vector<double> cx, cy, ce;
-      for (const auto& p : c.points) cx.push_back(p.rate), cy.push_back(p.S.value), ce.push_back(p.S.error);
       const int colour = Canvas::colour(k);
       const bool liquid = c.branch == analysis::Branch::liquid;
       const int style = c.branch == analysis::Branch::solid ? 1 : liquid ? 2 : 3;
-      cv.line(cx, cy, colour, style);
-      cv.points(cx, cy, ce, colour, liquid ? 4 : 0);
+      // One line per run file: samples at one (mu, phi) are separate sweeps, and a line
+      // through all of them would zig-zag between samples at each rate.
+      std::map<std::string, std::vector<const analysis::StatePoint*>> by_file;
+      for (const auto& p : c.points) by_file[p.file].push_back(&p);
+      for (const auto& [file, pts] : by_file) {
+        std::vector<double> cx, cy, ce;
+        for (const auto* p : pts) cx.push_back(p->rate), cy.push_back(p->S.value), ce.push_back(p->S.error);
+        cv.line(cx, cy, colour, style);
+        cv.points(cx, cy, ce, colour, liquid ? 4 : 0);
+      }
       if (!listed[k]) legend.push_back({labels::phi_is(c.phi), colour, -1, 1}), listed[k] = true;
     }
     legend.push_back({"solid branch", 1, 0, 1});
