@@ -341,7 +341,9 @@ TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
     const json& e = entry(m, r->name);
     EXPECT_EQ(e["state"], "done");
     ASSERT_EQ(e["attempts"].size(), 2u);
-    if (r == long_runs[0]) EXPECT_TRUE(e["attempts"][0].value("lost", false));
+    if (r == long_runs[0]) {
+      EXPECT_TRUE(e["attempts"][0].value("lost", false));
+    }
     // The killed rank's attempt lost its coordinator; the other rank may have reported its
     // run as interrupted (exit 3) before the launcher's SIGKILL.
     const json& first = e["attempts"][0];
