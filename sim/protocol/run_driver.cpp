@@ -26,6 +26,10 @@ void install_stop_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A closed terminal or ssh session (SIGHUP) checkpoints too, unless nohup ignores it.
+  struct sigaction hup {};
+  sigaction(SIGHUP, nullptr, &hup);
+  if (hup.sa_handler != SIG_IGN) sigaction(SIGHUP, &sa, nullptr);
   // A file-size limit (ulimit -f) must make writes fail with a message, not kill the run.
   signal(SIGXFSZ, SIG_IGN);
 }
@@ -78,6 +82,9 @@ bool RunDriver::prepare() {
       for (const auto& c : cols) row.values.push_back(c.value.at(k));
       rows_.push_back(std::move(row));
     }
+    // The balance as the uninterrupted run had it at its last row: a run killed after its
+    // final checkpoint adds no row, and its summary must not report residual 0.
+    check_energy_balance();
     last_frame_step_ = r->frame_count() ? r->frame(-1).step : -1;
     frame_count_ = r->frame_count();
     r.reset();

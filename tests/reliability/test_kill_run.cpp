@@ -103,13 +103,14 @@ TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
   EXPECT_GT(files_checked, 0);
 }
 
-// SIGTERM and SIGINT finish the current step, write a checkpoint and exit with status 3; the
-// run resumes from exactly that step and ends like the uninterrupted run.
+// SIGTERM, SIGINT and SIGHUP (a closed terminal) finish the current step, write a checkpoint
+// and exit with status 3; the run resumes from exactly that step and ends like the
+// uninterrupted run.
 class StopSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
   const int sig = GetParam();
-  RunFixture f(std::string("stop_") + (sig == SIGTERM ? "term" : "int"));
+  RunFixture f(std::string("stop_") + (sig == SIGTERM ? "term" : sig == SIGINT ? "int" : "hup"));
   ASSERT_EQ(run_child(f.run_args(f.reference)).status, 0);
   const std::string out = (f.dir / "stopped.h5").string();
   ChildResult r;
@@ -138,5 +139,7 @@ TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
   EXPECT_EQ(fs::last_write_time(out), before);
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGTERM, SIGINT),
-                         [](const auto& info) { return info.param == SIGTERM ? std::string("SIGTERM") : std::string("SIGINT"); });
+INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGTERM, SIGINT, SIGHUP),
+                         [](const auto& info) {
+                           return std::string(info.param == SIGTERM ? "SIGTERM" : info.param == SIGINT ? "SIGINT" : "SIGHUP");
+                         });

@@ -51,10 +51,7 @@ double residual(const std::string& path) {
 
 }  // namespace
 
-// Disabled until sim/protocol/run_driver.cpp recomputes the energy balance from the rows it
-// reloads on resume (the patch is in the reliability closing note); the resumed file
-// reports residual 0.
-TEST(ResumeAtEnd, DISABLED_KilledBeforeTheSummaryCommitWritesTheSameSummary) {
+TEST(ResumeAtEnd, KilledBeforeTheSummaryCommitWritesTheSameSummary) {
   const fs::path dir = fs::path(RELIABILITY_WORK_DIR) / "resume_at_end";
   fs::remove_all(dir);
   fs::create_directories(dir);
