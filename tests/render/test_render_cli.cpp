@@ -55,10 +55,13 @@ TEST(RenderCli, WritesThePngAtTheRequestedSize) {
 }
 
 TEST(RenderCli, BadSnapshotPathNamesTheFile) {
-  const std::string msg = error_of("/no/such/dir/run.h5 -o " + tmp("x.png"));
+  // A name of this test's own, removed first: /tmp is shared with other programs.
+  const std::string out = tmp("render_cli_bad_snapshot_path.png");
+  std::filesystem::remove(out);
+  const std::string msg = error_of("/no/such/dir/run.h5 -o " + out);
   EXPECT_NE(msg.find("/no/such/dir/run.h5"), std::string::npos) << msg;
   EXPECT_NE(msg.find("cannot open"), std::string::npos) << msg;
-  EXPECT_FALSE(std::filesystem::exists(tmp("x.png")));
+  EXPECT_FALSE(std::filesystem::exists(out));
 }
 
 TEST(RenderCli, FrameOutOfRangeSaysHowManyFrames) {
