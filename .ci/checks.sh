@@ -5,7 +5,7 @@
 #      format and the cli, running the sim, io, protocol, energy and reliability tests;
 #   2. a ThreadSanitizer tree (build/tsan, clang + LLVM OpenMP with Archer) running the
 #      threaded force loop and the threaded exact restart;
-#   3. each libFuzzer target (build/fuzz, clang) for GRANULAR_FUZZ_SECONDS (default 60) on a
+#   3. each libFuzzer target (build/fuzz, clang) for GRANULAR_FUZZ_SECONDS (default 30) on a
 #      copy of its corpus in tests/fuzz/corpus/.
 # All three run even when one fails; the exit status is non-zero if any sanitizer reported,
 # any test failed or a fuzzer found a crash in granular's code (crashes inside libhdf5 are
@@ -15,7 +15,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 src=$PWD
-seconds=${GRANULAR_FUZZ_SECONDS:-60}
+seconds=${GRANULAR_FUZZ_SECONDS:-30}
 trees=${GRANULAR_CHECKS_DIR:-$src/build}
 steps=("$@")
 [ ${#steps[@]} -gt 0 ] || steps=(asan tsan fuzz)

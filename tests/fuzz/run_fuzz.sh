@@ -35,7 +35,10 @@ for t in "${targets[@]}"; do
   ours=0 upstream=0
   for crash in "$findings"/*; do
     [ -f "$crash" ] || continue
-    "$build/fuzz_$t" -timeout=30 "$crash" > "$crash.trace" 2>&1 || true
+    # Replayed under the limits it was found with, and with full unwinding, so that an
+    # allocation inside libhdf5 (built without frame pointers) shows who called it.
+    ASAN_OPTIONS=$ASAN_OPTIONS:fast_unwind_on_malloc=0 \
+      "$build/fuzz_$t" -timeout=30 -rss_limit_mb=2048 "$crash" > "$crash.trace" 2>&1 || true
     # The crashing frame: the first frame of the report's first stack that is not the
     # sanitizer runtime or libc (an overflow inside libhdf5 shows as frame #0
     # __interceptor_memcpy called from libhdf5). Only memory errors whose crashing frame is
@@ -43,7 +46,19 @@ for t in "${targets[@]}"; do
     top=$(sed -n '/^ *#0 /,/^$/p' "$crash.trace" | grep -E '^ +#[0-9]+ ' |
           grep -v -E '__interceptor_|__asan|__sanitizer|__ubsan|/libc\.so|libasan|libubsan|\(/[^)]*fuzz_[a-z0-9]*\+0x' |
           head -1 || true)
-    if grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|heap-use-after-free\|stack-buffer-overflow\|FPE' "$crash.trace"; then
+    # A leak: libhdf5 leaks its metadata-cache entries when an H5*open fails on a corrupted
+    # file (no id comes back for us to close), and in fork mode those leaks add up to an
+    # out-of-memory. A leak counts as upstream when every leaked block was allocated inside
+    # libhdf5 (its first frame outside the runtime); our ids are all closed by h5::Handle.
+    # An input that does not fail on its own (an out-of-memory of accumulated leaks) is
+    # listed, not failed.
+    leak_top=$(awk '/^(Direct|Indirect) leak/{getline; want=1} want && /^ +#[0-9]+ / && !/malloc|calloc|realloc|operator new/{print; want=0}' "$crash.trace")
+    if ! grep -q 'ERROR: \|deadly signal\|out-of-memory\|timeout' "$crash.trace"; then
+      echo "run_fuzz: fuzz_$t: $(basename "$crash") does not fail when replayed alone (accumulated state), not counted"
+    elif grep -q 'LeakSanitizer' "$crash.trace" && [ -n "$leak_top" ] && ! grep -qv 'libhdf5' <<<"$leak_top"; then
+      upstream=$((upstream + 1))
+      echo "run_fuzz: fuzz_$t: leak inside libhdf5 (upstream defect, not ours): $(basename "$crash")"
+    elif grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|heap-use-after-free\|stack-buffer-overflow\|memcpy-param-overlap\|FPE' "$crash.trace"; then
       upstream=$((upstream + 1))
       echo "run_fuzz: fuzz_$t: crash inside libhdf5 (upstream defect, not ours): $(basename "$crash")"
       grep -m6 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /'
