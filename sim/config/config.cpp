@@ -178,6 +178,32 @@ void check_and_store(const KeySpec& spec, const toml::node& node, toml::table& o
     sec.insert_or_assign(spec.key, x);
 }
 
+// Valid UTF-8 (shortest forms, no surrogates, at most U+10FFFF) without control characters
+// other than tab.
+bool is_toml_text(const std::string& s) {
+  for (std::size_t i = 0; i < s.size();) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    if (c < 0x80) {
+      if ((c < 0x20 && c != '\t') || c == 0x7f) return false;
+      ++i;
+      continue;
+    }
+    const int n = c >= 0xf0 ? 3 : c >= 0xe0 ? 2 : c >= 0xc2 ? 1 : -1;
+    if (n < 0 || c > 0xf4) return false;
+    char32_t cp = c & (0x3f >> n);
+    for (int k = 1; k <= n; ++k) {
+      if (i + k >= s.size()) return false;
+      const auto t = static_cast<unsigned char>(s[i + k]);
+      if ((t & 0xc0) != 0x80) return false;
+      cp = (cp << 6) | (t & 0x3f);
+    }
+    if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10ffff)) || (cp >= 0xd800 && cp <= 0xdfff))
+      return false;
+    i += std::size_t(n) + 1;
+  }
+  return true;
+}
+
 void apply_override(toml::table& doc, const std::string& assignment, const std::string& source) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) fail(source, "--set needs section.key=value, got \"" + assignment + "\"");
@@ -190,6 +216,10 @@ void apply_override(toml::table& doc, const std::string& assignment, const std::
   trim(value);
   const KeySpec* spec = find_key(key);
   if (!spec) fail(source, "unknown key \"" + key + "\" in --set (see `granular config --defaults`)");
+  // A bare word is taken as a string as it stands, so it must be what a TOML string can hold
+  // (valid UTF-8, no control characters): otherwise the resolved config stored in the file
+  // reads back as another string, and the run could never resume (found by fuzz_config).
+  if (!is_toml_text(value)) fail(source, "--set " + key + ": the value is not UTF-8 text without control characters");
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);

@@ -81,10 +81,11 @@ bool RunDriver::prepare() {
       Row row{cols[0].step[k], cols[0].time[k], {}};
       for (const auto& c : cols) row.values.push_back(c.value.at(k));
       rows_.push_back(std::move(row));
+      // The energy balance is a function of the committed rows: evaluated row by row as the
+      // uninterrupted run did (up to its warning), a resume with no row left to record (a
+      // kill after the final checkpoint) reports the same residual.
+      check_energy_balance();
     }
-    // The balance as the uninterrupted run had it at its last row: a run killed after its
-    // final checkpoint adds no row, and its summary must not report residual 0.
-    check_energy_balance();
     last_frame_step_ = r->frame_count() ? r->frame(-1).step : -1;
     frame_count_ = r->frame_count();
     r.reset();

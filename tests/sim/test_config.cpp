@@ -156,6 +156,21 @@ TEST(Config, SetOverridesApplyOnTopOfTheFile) {
   EXPECT_MESSAGE_HAS(error_of(file, {"contact.mu"}), "section.key=value");
 }
 
+// A bare --set word is stored as a TOML string; bytes a TOML string cannot hold would read
+// back as another value, and the run could never resume (found by fuzz_config,
+// tests/fuzz/corpus/config/config_override_not_utf8.bin). They are refused; UTF-8 text is not.
+TEST(Config, SetValueThatIsNotUtf8TextIsRefused) {
+  const std::string file = "[system]\nN = 400\n";
+  for (const std::string& bad : {std::string("contact.normal_force=clip\xF9"), std::string("system.initial=a\x01b"),
+                                std::string("system.initial=\xC0\xAF"), std::string("system.initial=\xED\xA0\x80")}) {
+    const std::string m = error_of(file, {bad});
+    EXPECT_MESSAGE_HAS(m, "not UTF-8 text");
+  }
+  const RunConfig c = parse_config(file, "t", {"output.file=d\xC3\xA9part.h5"});  // "départ.h5"
+  EXPECT_EQ(c.output.file, "d\xC3\xA9part.h5");
+  EXPECT_EQ(parse_config(c.resolved_toml, "resolved").output.file, c.output.file);
+}
+
 TEST(Config, LoadConfigReadsAFileAndRefusesAMissingOne) {
   const auto dir = std::filesystem::temp_directory_path() / ("granular_test_config_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
