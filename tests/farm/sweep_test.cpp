@@ -108,13 +108,27 @@ void run_serially(const farm::Plan& plan, const farm::PlanRun& r, const fs::path
   ASSERT_EQ(run(a, out.string() + ".log"), 0) << slurp(out.string() + ".log");
 }
 
-// The state letter of /proc/PID/stat ('R', 'S', 'T' stopped, 'Z' zombie), or 0 if gone.
-char process_state(long pid) {
+// The fields of /proc/PID/stat after the command name (which may hold spaces): state, ppid, ...
+std::string stat_fields(long pid) {
   std::ifstream stat(fmt::format("/proc/{}/stat", pid));
   std::string line;
-  if (!std::getline(stat, line)) return 0;
-  const auto close = line.rfind(')');  // the command name may hold spaces
-  return close == std::string::npos || close + 2 >= line.size() ? 0 : line[close + 2];
+  if (!std::getline(stat, line)) return "";
+  const auto close = line.rfind(')');
+  return close == std::string::npos || close + 2 >= line.size() ? "" : line.substr(close + 2);
+}
+
+// The state letter ('R', 'S', 'T' stopped, 'Z' zombie), or 0 if gone.
+char process_state(long pid) {
+  const std::string f = stat_fields(pid);
+  return f.empty() ? 0 : f[0];
+}
+
+pid_t parent_of(long pid) {
+  std::istringstream rest(stat_fields(pid));
+  std::string state;
+  pid_t ppid = 0;
+  rest >> state >> ppid;
+  return ppid;
 }
 
 // Stops a run with SIGSTOP, so that the test decides when it dies instead of racing its
@@ -301,15 +315,7 @@ TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
   }
   ASSERT_TRUE(child[0] && child[1] && short_done) << slurp(d / "mpirun1.log");
   // The rank of the first long run is that run's parent.
-  pid_t rank = 0;
-  {
-    std::ifstream stat(fmt::format("/proc/{}/stat", child[0]));
-    std::string line;
-    std::getline(stat, line);
-    std::istringstream rest(line.substr(line.rfind(')') + 2));
-    std::string st;
-    rest >> st >> rank;
-  }
+  const pid_t rank = parent_of(child[0]);
   ASSERT_GT(rank, 1);
   // Let the runs go on, then kill the rank at once (a stopped run whose parent dies would
   // get SIGHUP: its process group is orphaned). Both are far from their end.

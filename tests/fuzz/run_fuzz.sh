@@ -58,24 +58,15 @@ for t in "${targets[@]}"; do
     elif grep -q 'LeakSanitizer' "$crash.trace" && [ -n "$leak_top" ] && ! grep -qv 'libhdf5' <<<"$leak_top"; then
       upstream=$((upstream + 1))
       echo "run_fuzz: fuzz_$t: leak inside libhdf5 (upstream defect, not ours): $(basename "$crash")"
-    # A single allocation over the fuzzer's malloc limit made by libhdf5 itself (it trusts a
-    # size field of the corrupted file, e.g. malloc(4 GiB) in H5C_protect) is upstream too.
-    elif grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|heap-use-after-free\|stack-buffer-overflow\|memcpy-param-overlap\|FPE\|out-of-memory (malloc(' "$crash.trace"; then
+    elif grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|heap-use-after-free\|stack-buffer-overflow\|memcpy-param-overlap\|FPE' "$crash.trace"; then
       upstream=$((upstream + 1))
       echo "run_fuzz: fuzz_$t: crash inside libhdf5 (upstream defect, not ours): $(basename "$crash")"
       grep -m6 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /'
-    # A timeout or out-of-memory whose interrupted frame is inside libhdf5, or has no frame
-    # at all (libhdf5 is built without frame pointers; granular's code and this target are
-    # built with them, so an empty stack is not ours): libhdf5 looping over or allocating
-    # for a corrupted size field (seen: H5HG_read, H5C_protect).
-    elif grep -q 'libFuzzer: timeout\|libFuzzer: out-of-memory' "$crash.trace" &&
-         { grep -q 'libhdf5' <<<"$top" || grep -q '<empty stack>' "$crash.trace"; }; then
-      upstream=$((upstream + 1))
-      echo "run_fuzz: fuzz_$t: timeout or out-of-memory inside libhdf5 (upstream, not ours): $(basename "$crash")"
     # Ours: an uncaught exception, a UBSan report, or a crashing frame in granular's own
-    # code (a granular:: function or a source file of this tree). Anything else crashed
-    # inside a library (libhdf5 reading a corrupted file fails in ever new ways, e.g. an
-    # allocation size too big in H5C_protect): listed with its first frames, not failed.
+    # code (a granular:: function or a source file of this tree). Anything else failed
+    # inside a library or with no frame (libhdf5, built without frame pointers, reading a
+    # corrupted file fails in ever new ways: malloc(4 GiB) in H5C_protect, timeouts in
+    # H5HG_read): listed with its first frames, not failed.
     elif grep -q 'uncaught\|terminate called\|runtime error:' "$crash.trace" ||
          grep -q -e 'granular::' -e "$src/" <<<"$top"; then
       ours=$((ours + 1))
