@@ -163,8 +163,13 @@ TEST_F(FullDisk, ReadOnlyDirectoryStopsCleanly) {
   const std::string out = (ro / "run.h5").string();
   make_resumable(out);
   ChildOptions o;
-  if (::geteuid() == 0)
+  if (::geteuid() == 0) {
     o.run_as_uid = 65534;  // root writes anywhere: run as nobody in a directory owned by root
+    // nobody must be able to reach the binary: a clone under a 0700 folder (mktemp -d) is not.
+    for (fs::path p = fs::path(GRANULAR_EXE).parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path())
+      if ((fs::status(p).permissions() & fs::perms::others_exec) == fs::perms::none)
+        GTEST_SKIP() << p << " is not searchable by others: cannot run the binary as nobody";
+  }
   fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
                           fs::perms::others_read | fs::perms::others_exec);
   fs::permissions(out, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
