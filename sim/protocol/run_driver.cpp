@@ -23,6 +23,9 @@ extern "C" void on_stop_signal(int) { g_stop.store(true); }
 void install_stop_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
+  // The flag is read between steps; a system call the signal lands in (the copy of a commit,
+  // an fsync) is restarted rather than failing with EINTR, which would end the run in an error.
+  sa.sa_flags = SA_RESTART;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);

@@ -59,11 +59,13 @@ class FullDisk : public ::testing::Test {
   }
   // A run stopped by SIGTERM after its first commits: a resumable file with a checkpoint.
   void make_resumable(const std::string& out) {
-    Child c(args(out));
+    ChildOptions o;
+    o.log = (dir / "stop.log").string();
+    Child c(args(out), o);
     while (!fs::exists(out) && !c.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     c.signal(SIGTERM);
     const auto r = c.wait_for(std::chrono::seconds(60));
-    ASSERT_TRUE(r.exited && r.status == 3) << r.describe();
+    ASSERT_TRUE(r.exited && r.status == 3) << r.describe() << "\n" << read_text(o.log);
     granular::h5md::Reader rd(out);
     ASSERT_TRUE(rd.has_checkpoint());
   }
