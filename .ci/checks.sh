@@ -17,6 +17,7 @@ cd "$(dirname "$0")/.."
 src=$PWD
 seconds=${GRANULAR_FUZZ_SECONDS:-30}
 trees=${GRANULAR_CHECKS_DIR:-$src/build}
+mkdir -p "$trees"
 steps=("$@")
 [ ${#steps[@]} -gt 0 ] || steps=(asan tsan fuzz)
 failed=()

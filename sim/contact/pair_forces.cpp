@@ -116,75 +116,74 @@ void dispatch(std::size_t begin, std::size_t end, const Particles& p, NeighborLi
 
 }  // namespace
 
-ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwardsBox& box,
-                                const ContactParams& law, const ForceRequest& req, int threads) {
-  const std::size_t n = p.size();
+void PairForces::plan(const NeighborList& list, std::size_t n, int threads) {
   threads = std::max(1, threads);
-  ContactSums total;
   if (static_cast<int>(thread_sums_.size()) != threads) {
     thread_sums_.assign(static_cast<std::size_t>(threads), {});
     thread_pairs_.assign(static_cast<std::size_t>(threads), {});
     thread_foreign_.assign(static_cast<std::size_t>(threads), {});
   }
-  if (threads == 1) {
-    std::fill(p.fx.begin(), p.fx.end(), 0.0);
-    std::fill(p.fy.begin(), p.fy.end(), 0.0);
-    std::fill(p.torque.begin(), p.torque.end(), 0.0);
-    thread_pairs_[0].clear();
-    dispatch(0, n, p, list, box, law, req, Sink{p.fx.data(), p.fy.data(), p.torque.data(), n, nullptr}, total,
-             &thread_pairs_[0]);
-  } else {
-    // Owner ranges: thread t owns the rows [b_t, b_{t+1}) (balanced by pair count) and writes
-    // the forces on them directly. Partners are later in memory order (half list), so only
-    // partners beyond the range belong to another thread: a contact's reaction on such a
-    // partner is kept as a record and added by the partner's owner after the barrier, in
-    // thread order. The rows are sorted by cell, so these records are the contacts across
-    // the few cell rows at the ends of each range: no per-thread copy of all N forces, and
-    // the result is deterministic for a given thread count.
-    const auto& start = list.start();
-    const double pairs_per_thread = double(list.pair_count()) / threads;
-    bounds_.assign(static_cast<std::size_t>(threads) + 1, n);
-    bounds_[0] = 0;
-    for (int k = 1; k < threads; ++k) {
-      const auto target = static_cast<std::int32_t>(pairs_per_thread * k);
-      bounds_[static_cast<std::size_t>(k)] =
-          static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target) - start.begin());
+  // Owner ranges balanced by pair count (the block kernel's cost is per slot).
+  const auto& start = list.start();
+  bounds_.assign(static_cast<std::size_t>(threads) + 1, n);
+  bounds_[0] = 0;
+  if (start.size() != n + 1) {  // no list (yet): equal rows
+    for (int k = 1; k < threads; ++k) bounds_[static_cast<std::size_t>(k)] = n * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads);
+    return;
+  }
+  const double pairs_per_thread = double(list.pair_count()) / threads;
+  for (int k = 1; k < threads; ++k) {
+    const auto target = static_cast<std::int32_t>(pairs_per_thread * k);
+    bounds_[static_cast<std::size_t>(k)] =
+        static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target) - start.begin());
+  }
+}
+
+// Partners are later in memory order (half list), so only partners beyond the range belong
+// to another thread: a contact's reaction on such a partner is kept as a record and added by
+// the partner's owner after the barrier, in thread order. The rows are sorted by cell, so
+// these records are the contacts across the few cell rows at the ends of each range: no
+// per-thread copy of all N forces, and the result is deterministic for a given thread count.
+void PairForces::compute_rows(int thread, Particles& p, NeighborList& list, const LeesEdwardsBox& box,
+                              const ContactParams& law, const ForceRequest& req) {
+  const auto t = static_cast<std::size_t>(thread);
+  const std::size_t b = bounds_[t], e = bounds_[t + 1];
+  std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(b), p.fx.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
+  std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(b), p.fy.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
+  std::fill(p.torque.begin() + static_cast<std::ptrdiff_t>(b), p.torque.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
+  ContactSums& s = thread_sums_[t];
+  s = {};
+  auto& pr = thread_pairs_[t];
+  pr.clear();
+  auto& foreign = thread_foreign_[t];
+  foreign.clear();
+  dispatch(b, e, p, list, box, law, req, Sink{p.fx.data(), p.fy.data(), p.torque.data(), e, &foreign}, s, &pr);
+}
+
+void PairForces::merge_rows(int thread, Particles& p) {
+  const auto t = static_cast<std::size_t>(thread);
+  const std::size_t b = bounds_[t], e = bounds_[t + 1];
+  // Only threads before t can hold reactions on rows of t (partners follow owners).
+  for (std::size_t u = 0; u < t; ++u)
+    for (const ForeignForce& f : thread_foreign_[u]) {
+      const auto j = static_cast<std::size_t>(f.j);
+      if (j < b || j >= e) continue;
+      p.fx[j] -= f.fx;
+      p.fy[j] -= f.fy;
+      p.torque[j] -= f.tq;
     }
-#pragma omp parallel num_threads(threads)
-    {
-      const auto t = static_cast<std::size_t>(omp_get_thread_num());
-      const std::size_t b = bounds_[t], e = bounds_[t + 1];
-      std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(b), p.fx.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
-      std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(b), p.fy.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
-      std::fill(p.torque.begin() + static_cast<std::ptrdiff_t>(b), p.torque.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
-      ContactSums& s = thread_sums_[t];
-      s = {};
-      auto& pr = thread_pairs_[t];
-      pr.clear();
-      auto& foreign = thread_foreign_[t];
-      foreign.clear();
-      dispatch(b, e, p, list, box, law, req, Sink{p.fx.data(), p.fy.data(), p.torque.data(), e, &foreign}, s, &pr);
-#pragma omp barrier
-      // Only threads before t can hold reactions on rows of t (partners follow owners).
-      for (std::size_t u = 0; u < t; ++u)
-        for (const ForeignForce& f : thread_foreign_[u]) {
-          const auto j = static_cast<std::size_t>(f.j);
-          if (j < b || j >= e) continue;
-          p.fx[j] -= f.fx;
-          p.fy[j] -= f.fy;
-          p.torque[j] -= f.tq;
-        }
-    }
-    for (int u = 0; u < threads; ++u) {
-      const ContactSums& s = thread_sums_[static_cast<std::size_t>(u)];
-      total.virial_xy += s.virial_xy;
-      total.virial_yx += s.virial_yx;
-      total.virial_xx += s.virial_xx;
-      total.virial_yy += s.virial_yy;
-      total.elastic_energy += s.elastic_energy;
-      total.dissipated += s.dissipated;
-      total.contacts += s.contacts;
-    }
+}
+
+ContactSums PairForces::finish(const ForceRequest& req, std::size_t n) {
+  ContactSums total;
+  for (const ContactSums& s : thread_sums_) {
+    total.virial_xy += s.virial_xy;
+    total.virial_yx += s.virial_yx;
+    total.virial_xx += s.virial_xx;
+    total.virial_yy += s.virial_yy;
+    total.elastic_energy += s.elastic_energy;
+    total.dissipated += s.dissipated;
+    total.contacts += s.contacts;
   }
   if (req.observe) {
     contact_count_.assign(n, 0);
@@ -193,6 +192,32 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
     for (auto v : contact_pairs_) ++contact_count_[static_cast<std::size_t>(v)];
   }
   return total;
+}
+
+ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwardsBox& box,
+                                const ContactParams& law, const ForceRequest& req, int threads) {
+  const std::size_t n = p.size();
+  threads = std::max(1, threads);
+  if (threads == 1) {
+    plan(list, n, 1);
+    std::fill(p.fx.begin(), p.fx.end(), 0.0);
+    std::fill(p.fy.begin(), p.fy.end(), 0.0);
+    std::fill(p.torque.begin(), p.torque.end(), 0.0);
+    thread_pairs_[0].clear();
+    thread_sums_[0] = {};
+    dispatch(0, n, p, list, box, law, req, Sink{p.fx.data(), p.fy.data(), p.torque.data(), n, nullptr},
+             thread_sums_[0], &thread_pairs_[0]);
+    return finish(req, n);
+  }
+  plan(list, n, threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    compute_rows(t, p, list, box, law, req);
+#pragma omp barrier
+    merge_rows(t, p);
+  }
+  return finish(req, n);
 }
 
 std::size_t PairForces::memory_bytes() const {

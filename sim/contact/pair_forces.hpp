@@ -40,6 +40,19 @@ class PairForces {
   // Clears and recomputes p.fx, p.fy, p.torque; updates u_t in the list's slots.
   ContactSums compute(Particles& p, NeighborList& list, const LeesEdwardsBox& box,
                       const ContactParams& law, const ForceRequest& req, int threads);
+
+  // The same computation in parts, for a caller that already runs a team of `threads`
+  // (Simulation::sllod_step keeps one parallel region per step): plan() outside or in a
+  // single, then compute_rows(t) on every thread, a barrier, merge_rows(t), and finish()
+  // after the region. Thread t owns the rows [owner_bounds()[t], owner_bounds()[t + 1]),
+  // balanced by pair count; the integrator's passes use the same rows, so a thread's
+  // particles stay in its core's cache from one pass to the next.
+  void plan(const NeighborList& list, std::size_t n, int threads);
+  const std::vector<std::size_t>& owner_bounds() const { return bounds_; }
+  void compute_rows(int t, Particles& p, NeighborList& list, const LeesEdwardsBox& box, const ContactParams& law,
+                    const ForceRequest& req);
+  void merge_rows(int t, Particles& p);
+  ContactSums finish(const ForceRequest& req, std::size_t n);
   // Per-particle number of contacts (delta >= 0) and the contact pairs of the last observed call.
   const std::vector<std::int32_t>& contact_count() const { return contact_count_; }
   const std::vector<std::int32_t>& contact_pairs() const { return contact_pairs_; }

@@ -8,6 +8,7 @@
 #include "sim/core/box.hpp"
 #include "sim/core/particles.hpp"
 #include "sim/neighbor/neighbor_list.hpp"
+#include "sim/integrate/sllod.hpp"
 
 namespace granular {
 
@@ -64,12 +65,15 @@ class Simulation {
 
  private:
   void maybe_rebuild();
+  void sllod_step_team(double shear_rate, bool observe);
+  void finish_step(double shear_rate, double sum_uxuy);
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;
   NeighborList list_;
   PairForces forces_;
   ContactSums sums_;
+  std::vector<DriftSums> drift_parts_;  // per-thread sums of the kick-drift (threaded steps)
 };
 
 }  // namespace granular

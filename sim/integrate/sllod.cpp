@@ -102,34 +102,41 @@ void sllod_kick_second(Particles& p, double half_dt, double shear_rate, int thre
   }
 }
 
-DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate, int threads) {
-  const std::size_t n = p.size();
+void sllod_kick_second_rows(Particles& p, double half_dt, double shear_rate, std::size_t begin, std::size_t end) {
+  const KickDriftArrays a = arrays(p);
+  kick_second_rows(begin, end, a.ux, a.uy, a.om, a, half_dt, shear_rate, 1.0 / p.mass);
+}
+
+// Rows [begin, end) in chunks: the vector pass, then the ordered sums (one order on every
+// machine) and the rare grain that moved more than wrap_small handles, from L1.
+DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt, double shear_rate,
+                                std::size_t begin, std::size_t end) {
   const KickDriftArrays a = arrays(p);
   const double inv_m = 1.0 / p.mass;
+  constexpr std::size_t kChunk = 1024;
+  DriftSums s;
+  for (std::size_t c = begin; c < end; c += kChunk) {
+    const std::size_t c_end = std::min(end, c + kChunk);
+    kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a.dxs, a.dys, a, dt, shear_rate, inv_m, b.length, b.offset);
+    for (std::size_t i = c; i < c_end; ++i) {
+      s.sum_uxuy += a.ux[i] * a.uy[i];
+      s.max_disp2 = std::max(s.max_disp2, a.dxs[i] * a.dxs[i] + a.dys[i] * a.dys[i]);
+      if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
+    }
+  }
+  return s;
+}
+
+DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate, int threads) {
+  const std::size_t n = p.size();
   box.shear_by(shear_rate * dt);  // the drift does not read the offset; the wrap needs the new one
   const LeesEdwardsBox b = box;
-  // Rows [begin, end) in chunks: the vector pass, then the ordered sums (one order on every
-  // machine) and the rare grain that moved more than wrap_small handles, from L1.
-  auto rows = [&](std::size_t begin, std::size_t end) {
-    constexpr std::size_t kChunk = 1024;
-    DriftSums s;
-    for (std::size_t c = begin; c < end; c += kChunk) {
-      const std::size_t c_end = std::min(end, c + kChunk);
-      kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a.dxs, a.dys, a, dt, shear_rate, inv_m, b.length, b.offset);
-      for (std::size_t i = c; i < c_end; ++i) {
-        s.sum_uxuy += a.ux[i] * a.uy[i];
-        s.max_disp2 = std::max(s.max_disp2, a.dxs[i] * a.dxs[i] + a.dys[i] * a.dys[i]);
-        if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
-      }
-    }
-    return s;
-  };
-  if (threads <= 1) return rows(0, n);
+  if (threads <= 1) return sllod_kick_drift_rows(p, b, dt, shear_rate, 0, n);
   std::vector<DriftSums> part(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
   {
     const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    part[static_cast<std::size_t>(t)] = rows(thread_row(n, t, nt), thread_row(n, t + 1, nt));
+    part[static_cast<std::size_t>(t)] = sllod_kick_drift_rows(p, b, dt, shear_rate, thread_row(n, t, nt), thread_row(n, t + 1, nt));
   }
   DriftSums s;
   for (const DriftSums& q : part) {

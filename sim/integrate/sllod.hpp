@@ -26,4 +26,10 @@ struct DriftSums {
 // added in thread order (deterministic for a given thread count).
 DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate, int threads);
 
+// The same passes over the rows [begin, end) only, for a caller that runs its own team of
+// threads (Simulation::sllod_step). The kick-drift takes the box after its shear_by(shear_rate dt).
+DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,
+                                std::size_t begin, std::size_t end);
+void sllod_kick_second_rows(Particles& p, double half_dt, double shear_rate, std::size_t begin, std::size_t end);
+
 }  // namespace granular

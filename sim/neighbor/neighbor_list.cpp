@@ -21,9 +21,13 @@ bool NeighborList::needs_rebuild(const Particles& p, double strain) const {
 }
 
 bool NeighborList::needs_rebuild(std::size_t n, double max_disp2, double strain) const {
-  if (start_.size() != n + 1) return true;
-  const double affine = std::fabs(strain - strain_at_build_) * (max_diameter_ + 2.0 * skin_);
-  return 2.0 * std::sqrt(max_disp2) + affine >= skin_;
+  return rebuild_criterion(n).due(max_disp2, strain);
+}
+
+bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const {
+  if (!built) return true;
+  const double affine = std::fabs(strain - strain_at_build) * (max_diameter + 2.0 * skin);
+  return 2.0 * std::sqrt(max_disp2) + affine >= skin;
 }
 
 std::size_t NeighborList::memory_bytes() const {

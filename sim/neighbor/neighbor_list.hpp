@@ -25,6 +25,16 @@ class NeighborList {
   bool needs_rebuild(const Particles& p, double strain) const;
   // The same, given the largest squared peculiar displacement (computed by the drift).
   bool needs_rebuild(std::size_t n, double max_disp2, double strain) const;
+  // What that criterion reads, copied: the threads of a parallel step decide from the copy,
+  // since the thread that then rebuilds overwrites the list's own.
+  struct RebuildCriterion {
+    bool built = false;
+    double strain_at_build = 0, max_diameter = 1, skin = 0.2;
+    bool due(double max_disp2, double strain) const;
+  };
+  RebuildCriterion rebuild_criterion(std::size_t n) const {
+    return {start_.size() == n + 1, strain_at_build_, max_diameter_, skin_};
+  }
   // Bytes held by the list, its history and its scratch (capacity), for the benchmark.
   std::size_t memory_bytes() const;
 

@@ -23,8 +23,9 @@ case $mode in
     ;;
   tsan)
     flags=(-DGRANULAR_TSAN=ON)
-    # The threaded force loop and the threaded exact restart.
-    wanted=(test_sim_kernel test_restart)  # test_sim_kernel once tests/sim has it
+    # The threaded force loop, the threaded step (one parallel region per step) and the
+    # threaded exact restart.
+    wanted=(test_sim_kernel test_sim_threads test_restart)
     export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1:suppressions=$here/tsan.supp"
     # GCC's libgomp synchronises its barriers with futexes TSan cannot see, so every
     # parallel region would report false races. LLVM's OpenMP runtime with its TSan tool

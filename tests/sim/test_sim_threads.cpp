@@ -161,3 +161,43 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
 }
 
 }  // namespace
+
+// The threaded step (one parallel region per step, the owner rows of the force loop for every
+// pass, list rebuilds inside the region) against the one-thread step over a run long enough
+// to rebuild the list several times: the same trajectory up to round-off, the same energy
+// bookkeeping, and the same bits when repeated with the same thread count.
+TEST(ThreadedStep, FollowsTheOneThreadTrajectoryThroughListRebuilds) {
+  LeesEdwardsBox box;
+  const Particles p0 = random_moving_state(900, 0.7, 4242, 0.2, box);
+  SimulationParams sp;
+  sp.contact.mu = 0.5;
+  sp.skin = 0.05;  // rebuilds every few tens of steps at this speed
+  const double rate = 1e-2;
+  auto run = [&](int threads) {
+    SimulationParams q = sp;
+    q.threads = threads;
+    Simulation sim(p0, box, q);
+    const auto builds0 = sim.neighbors().builds();
+    for (int s = 0; s < 200; ++s) sim.sllod_step(rate, s % 50 == 49);
+    EXPECT_GE(sim.neighbors().builds() - builds0, 4) << "the run must cross list rebuilds";
+    return sim;
+  };
+  const Simulation one = run(1);
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    const Simulation many = run(threads);
+    const Particles &a = one.particles(), &b = many.particles();
+    ASSERT_EQ(a.size(), b.size());
+    const std::vector<double> ax = by_id(a, a.x), bx = by_id(b, b.x), auy = by_id(a, a.uy), buy = by_id(b, b.uy);
+    for (std::size_t k = 0; k < ax.size(); ++k) {
+      ASSERT_NEAR(ax[k], bx[k], 1e-9) << "particle id " << k;
+      ASSERT_NEAR(auy[k], buy[k], 1e-9) << "particle id " << k;
+    }
+    EXPECT_NEAR(one.shear_work, many.shear_work, 1e-9 * std::fabs(one.shear_work));
+    EXPECT_NEAR(one.dissipated_energy, many.dissipated_energy, 1e-9 * std::fabs(one.dissipated_energy));
+    EXPECT_EQ(one.last_sums().contacts, many.last_sums().contacts);
+    const Simulation again = run(threads);
+    EXPECT_EQ(by_id(again.particles(), again.particles().x), bx) << "same thread count, same bits";
+    EXPECT_EQ(again.shear_work, many.shear_work);
+  }
+}
