@@ -30,7 +30,7 @@ void register_run(CLI::App& app) {
   run->add_option("--set", args->sets, "override a key: section.key=value (repeatable)");
   run->add_option("-o,--output", args->output, "output H5MD file (default: output.file of the config)");
   run->add_option("--threads", args->threads,
-                  "OpenMP threads for the force loop (default 1: the threaded loop does not yet beat one thread, see README)");
+                  "OpenMP threads of the force loop and the SLLOD step (default 1; results are the same bits for the same thread count, and agree with one thread to round-off; see README, Performance)");
   run->add_flag("--quiet", args->quiet, "no progress output");
   run->add_option("--sample", args->sample,
                   "with system.samples = K: run only sample k (0..K-1), e.g. one per cluster job");
