@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 namespace granular::figures {
 
 std::string device_for(const std::string& path) {
@@ -76,6 +78,25 @@ void Canvas::redraw_box() {
   pls_->width(1);
   const std::string xo = x_.log ? "bcnstl" : "bcnst", yo = y_.log ? "bcnstvl" : "bcnstv";
   pls_->box(xo.c_str(), 0, 0, yo.c_str(), 0, 0);
+  // PLplot numbers a log axis at decades only; an axis spanning less than about two decades
+  // also gets 2 x and 5 x the decade, so that it can be read.
+  auto minor_labels = [&](const Axis& a, bool vertical) {
+    if (!a.log) return;
+    const double l0 = std::log10(a.min), l1 = std::log10(a.max);
+    if (!(l1 > l0) || l1 - l0 > 2.0) return;
+    for (int d = static_cast<int>(std::floor(l0)); d <= static_cast<int>(std::ceil(l1)); ++d)
+      for (double m : {2.0, 5.0}) {
+        const double v = m * std::pow(10.0, d), pos = (std::log10(v) - l0) / (l1 - l0);
+        if (pos < 0.02 || pos > 0.98) continue;
+        const std::string text = fmt::format("{:g}", v);
+        if (vertical)
+          pls_->mtex("lv", 0.5, pos, 1.0, text.c_str());
+        else
+          pls_->mtex("b", 1.5, pos, 0.5, text.c_str());
+      }
+  };
+  minor_labels(x_, false);
+  minor_labels(y_, true);
 }
 
 void Canvas::points(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& y_err,
@@ -193,7 +214,13 @@ Axis log_axis(const std::vector<double>& v, const std::string& label, double pad
   auto [lo, hi] = finite_range(v, true);
   if (!std::isfinite(lo)) lo = 0.1, hi = 10;
   if (hi <= lo * 1.0001) lo /= 2, hi *= 2;
-  return {lo * std::pow(10.0, -pad), hi * std::pow(10.0, pad), true, label};
+  lo *= std::pow(10.0, -pad);
+  hi *= std::pow(10.0, pad);
+  // PLplot labels a log axis at decades only: a range inside one decade would show no number,
+  // so it is extended down to the decade below.
+  const double decade = std::pow(10.0, std::floor(std::log10(hi)));
+  if (lo > decade) lo = decade;
+  return {lo, hi, true, label};
 }
 
 Axis linear_axis(const std::vector<double>& v, const std::string& label, double pad) {
