@@ -1,4 +1,4 @@
-// `granular paper --scale tiny` end to end (label slow;figures): the tiny plans
+// `granular paper --scale tiny` end to end (label pipeline, runs in CI): the tiny plans
 // (data/paper/tiny) run through the farm with the real `granular` binary, then the fit and
 // the figures. Checks the report's structure, that each figure written is a PNG of the
 // requested size, that kinds not written say why, and that a second run resumes (nothing left).
@@ -63,4 +63,34 @@ TEST(PaperTiny, PlansRunsFitsAndDrawsThenResumes) {
   const PaperResult resumed = run_paper(again);
   for (const auto& p : resumed.plans) EXPECT_EQ(p.done, p.runs) << p.plan;
   fs::remove_all(dir);
+}
+
+// The shipped mini and full plans (data/paper) parse and plan what the README and
+// docs/VALIDATION.md say: mini 131 runs (100 QS, 27 sweeps, 4 hysteresis sweeps at mu = 2),
+// its cost estimate within the 30 minutes on 2 cores; full 1365 runs at N = 4000.
+TEST(PaperPlans, ShippedMiniAndFullPlanWhatTheDocsSay) {
+  auto plan = [](const std::string& scale) {
+    PaperOptions o;
+    o.scale = scale;
+    o.dir = analysis::synth::fresh_dir("paper_plans_" + scale);
+    o.dry_run = true;
+    const PaperResult r = run_paper(o);
+    fs::remove_all(o.dir);
+    return r;
+  };
+  const PaperResult mini = plan("mini");
+  std::size_t runs = 0, hysteresis = 0;
+  double core_hours = 0;
+  for (const auto& p : mini.plans) {
+    runs += p.runs;
+    core_hours += p.core_hours;
+    if (p.plan == "sweep-hysteresis") hysteresis = p.runs;
+  }
+  EXPECT_EQ(runs, 131u);
+  EXPECT_EQ(hysteresis, 4u);
+  EXPECT_LT(core_hours / 2, 0.5) << "mini must plan under 30 min on 2 cores";
+  const PaperResult full = plan("full");
+  runs = 0;
+  for (const auto& p : full.plans) runs += p.runs;
+  EXPECT_EQ(runs, 1365u);
 }
