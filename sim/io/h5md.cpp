@@ -62,14 +62,9 @@ void append_element(const Location& parent, const std::string& name, std::int64_
 }
 
 bool fsync_path(const std::string& path, bool directory) {
-  int fd = -1;
-  do fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
-  while (fd < 0 && errno == EINTR);
+  int fd = ::open(path.c_str(), directory ? O_RDONLY | O_DIRECTORY : O_RDONLY);
   if (fd < 0) return false;
-  int rc = 0;
-  do rc = ::fsync(fd);
-  while (rc != 0 && errno == EINTR);
-  const bool ok = rc == 0;
+  const bool ok = ::fsync(fd) == 0;
   ::close(fd);
   return ok;
 }
@@ -185,11 +180,7 @@ void Writer::commit() {
       create_layout(root);
       if (H5Fflush(root.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(tmp, "", "cannot write (disk full?)");
     } else {
-      // A stop signal may interrupt the copy (EINTR): copy again, the flag is handled after.
-      for (int attempt = 0; attempt < 8; ++attempt) {
-        fs::copy_file(path_, tmp, fs::copy_options::overwrite_existing, ec);
-        if (ec != std::errc::interrupted) break;
-      }
+      fs::copy_file(path_, tmp, fs::copy_options::overwrite_existing, ec);
       if (ec) throw Error(path_, "", "cannot copy to " + tmp + " for an atomic commit: " + ec.message());
     }
     Location root = h5::open_file(tmp, h5::Mode::read_write);
