@@ -198,18 +198,11 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
                                 const ContactParams& law, const ForceRequest& req, int threads) {
   const std::size_t n = p.size();
   threads = std::max(1, threads);
-  if (threads == 1) {
-    plan(list, n, 1);
-    std::fill(p.fx.begin(), p.fx.end(), 0.0);
-    std::fill(p.fy.begin(), p.fy.end(), 0.0);
-    std::fill(p.torque.begin(), p.torque.end(), 0.0);
-    thread_pairs_[0].clear();
-    thread_sums_[0] = {};
-    dispatch(0, n, p, list, box, law, req, Sink{p.fx.data(), p.fy.data(), p.torque.data(), n, nullptr},
-             thread_sums_[0], &thread_pairs_[0]);
+  plan(list, n, threads);
+  if (threads == 1) {  // no region at all: even an if(false) one costs microseconds a call
+    compute_rows(0, p, list, box, law, req);
     return finish(req, n);
   }
-  plan(list, n, threads);
 #pragma omp parallel num_threads(threads)
   {
     const int t = omp_get_thread_num();

@@ -27,72 +27,71 @@ void Simulation::maybe_rebuild() {
 
 void Simulation::rebuild() { list_.build(p_, box_, strain); }
 
-void Simulation::sllod_step(double rate, bool observe) {
-  if (params_.threads > 1) return sllod_step_team(rate, observe);
+// One parallel region per step with two barriers (on this 2-core VM a fork and join costs
+// about two barriers, and there were three of them per step). One thread runs the same body
+// without a region (even an if(false) region costs microseconds, which shows at N = 256).
+// Every pass uses the force loop's owner rows, so each thread's particles stay in its core's
+// cache; the reductions add the threads' parts in thread order (deterministic for a given
+// thread count; one thread gives the bits of the serial loops).
+template <bool kTeam>
+void Simulation::step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion) {
   const double dt = params_.dt;
-  const DriftSums drift = sllod_kick_drift(p_, box_, dt, rate, params_.threads);
-  const double sum_uxuy = drift.sum_uxuy;
-  strain += rate * dt;
-  time += dt;
-  ++step;
-  shear_rate = rate;
-  if (list_.needs_rebuild(p_.size(), drift.max_disp2, strain)) list_.build(p_, box_, strain);
-  ForceRequest req{rate, dt, true, observe, track_energy};
-  sums_ = forces_.compute(p_, list_, box_, params_.contact, req, params_.threads);
-  finish_step(rate, sum_uxuy);
-  sllod_kick_second(p_, 0.5 * dt, rate, params_.threads);
-}
-
-void Simulation::finish_step(double rate, double sum_uxuy) {
-  if (track_energy) {
-    // Power of the shear: rate V (S + S_K), with the half-step velocities the forces saw.
-    shear_work += params_.dt * rate * (-sums_.virial_xy - p_.mass * sum_uxuy);
-    dissipated_energy += sums_.dissipated;
-  }
-}
-
-// The same step with one parallel region and two barriers (a fork and join costs about two
-// barriers here, and there were three of them per step). Every pass uses the force loop's
-// owner rows, so each thread's particles stay in its core's cache; the reductions add the
-// threads' parts in thread order (deterministic for a given thread count).
-void Simulation::sllod_step_team(double rate, bool observe) {
-  const double dt = params_.dt;
-  const int threads = params_.threads;
   const std::size_t n = p_.size();
-  forces_.plan(list_, n, threads);  // the rows of the last step's second kick
-  box_.shear_by(rate * dt);         // the drift does not read the offset; the wrap needs the new one
+  const std::vector<std::size_t>& rows = forces_.owner_bounds();
+  const auto ut = static_cast<std::size_t>(t);
+  drift_parts_[ut] = sllod_kick_drift_rows(p_, box_, dt, rate, rows[ut], rows[ut + 1]);
+  if constexpr (kTeam) {
+#pragma omp barrier
+  }
+  double max_disp2 = 0.0;  // every thread takes the same decision from the same parts
+  for (const DriftSums& d : drift_parts_) max_disp2 = std::max(max_disp2, d.max_disp2);
+  if (criterion.due(max_disp2, strain)) {
+    if constexpr (kTeam) {
+#pragma omp single
+      {
+        list_.build(p_, box_, strain);  // sorts the particles: new rows for the rest of the step
+        forces_.plan(list_, n, params_.threads);
+      }
+    } else {
+      list_.build(p_, box_, strain);
+      forces_.plan(list_, n, 1);
+    }
+  }
+  forces_.compute_rows(t, p_, list_, box_, params_.contact, req);
+  if constexpr (kTeam) {
+#pragma omp barrier
+    forces_.merge_rows(t, p_);
+  }
+  sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
+}
+
+void Simulation::sllod_step(double rate, bool observe) {
+  const double dt = params_.dt;
+  const int threads = std::max(1, params_.threads);
+  forces_.plan(list_, p_.size(), threads);  // the rows of the last step's second kick
+  box_.shear_by(rate * dt);                 // the drift does not read the offset; the wrap needs the new one
   strain += rate * dt;
   time += dt;
   ++step;
   shear_rate = rate;
   drift_parts_.assign(static_cast<std::size_t>(threads), {});
   const ForceRequest req{rate, dt, true, observe, track_energy};
-  const std::vector<std::size_t>& rows = forces_.owner_bounds();
-  const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(n);
+  // The threads decide on a rebuild from this copy: the one that rebuilds overwrites the list's.
+  const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(p_.size());
+  if (threads == 1) {
+    step_rows<false>(0, rate, req, criterion);
+  } else {
 #pragma omp parallel num_threads(threads)
-  {
-    const int t = omp_get_thread_num();
-    const auto ut = static_cast<std::size_t>(t);
-    drift_parts_[ut] = sllod_kick_drift_rows(p_, box_, dt, rate, rows[ut], rows[ut + 1]);
-#pragma omp barrier
-    double max_disp2 = 0.0;  // every thread takes the same decision from the same parts
-    for (const DriftSums& d : drift_parts_) max_disp2 = std::max(max_disp2, d.max_disp2);
-    if (criterion.due(max_disp2, strain)) {
-#pragma omp single
-      {
-        list_.build(p_, box_, strain);  // sorts the particles: new rows for the rest of the step
-        forces_.plan(list_, n, threads);
-      }
-    }
-    forces_.compute_rows(t, p_, list_, box_, params_.contact, req);
-#pragma omp barrier
-    forces_.merge_rows(t, p_);
-    sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
+    step_rows<true>(omp_get_thread_num(), rate, req, criterion);
   }
-  sums_ = forces_.finish(req, n);
-  double sum_uxuy = 0.0;
-  for (const DriftSums& d : drift_parts_) sum_uxuy += d.sum_uxuy;
-  finish_step(rate, sum_uxuy);
+  sums_ = forces_.finish(req, p_.size());
+  if (track_energy) {
+    double sum_uxuy = 0.0;
+    for (const DriftSums& d : drift_parts_) sum_uxuy += d.sum_uxuy;
+    // Power of the shear: rate V (S + S_K), with the half-step velocities the forces saw.
+    shear_work += dt * rate * (-sums_.virial_xy - p_.mass * sum_uxuy);
+    dissipated_energy += sums_.dissipated;
+  }
 }
 
 void Simulation::refresh_forces(double rate, bool observe) {

@@ -65,15 +65,16 @@ class Simulation {
 
  private:
   void maybe_rebuild();
-  void sllod_step_team(double shear_rate, bool observe);
-  void finish_step(double shear_rate, double sum_uxuy);
+  // The rows of thread t in one SLLOD step (kTeam: inside sllod_step's parallel region).
+  template <bool kTeam>
+  void step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion);
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;
   NeighborList list_;
   PairForces forces_;
   ContactSums sums_;
-  std::vector<DriftSums> drift_parts_;  // per-thread sums of the kick-drift (threaded steps)
+  std::vector<DriftSums> drift_parts_;  // per-thread sums of the kick-drift
 };
 
 }  // namespace granular

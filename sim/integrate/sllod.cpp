@@ -87,21 +87,6 @@ KickDriftArrays arrays(Particles& p) {
 
 }  // namespace
 
-void sllod_kick_second(Particles& p, double half_dt, double shear_rate, int threads) {
-  const std::size_t n = p.size();
-  const KickDriftArrays a = arrays(p);
-  const double inv_m = 1.0 / p.mass;
-  if (threads <= 1) {  // no parallel region at all: its fixed cost shows at small N
-    kick_second_rows(0, n, a.ux, a.uy, a.om, a, half_dt, shear_rate, inv_m);
-    return;
-  }
-#pragma omp parallel num_threads(threads)
-  {
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    kick_second_rows(thread_row(n, t, nt), thread_row(n, t + 1, nt), a.ux, a.uy, a.om, a, half_dt, shear_rate, inv_m);
-  }
-}
-
 void sllod_kick_second_rows(Particles& p, double half_dt, double shear_rate, std::size_t begin, std::size_t end) {
   const KickDriftArrays a = arrays(p);
   kick_second_rows(begin, end, a.ux, a.uy, a.om, a, half_dt, shear_rate, 1.0 / p.mass);

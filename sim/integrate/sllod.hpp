@@ -11,10 +11,6 @@
 
 namespace granular {
 
-// Second half kick. The SLLOD term couples u_x to u_y: here with the updated y velocity
-// (time-symmetric splitting; the first half kick uses the one at the start of the step).
-void sllod_kick_second(Particles& p, double half_dt, double shear_rate, int threads);
-
 struct DriftSums {
   double sum_uxuy = 0;   // sum u_x u_y of the half-step velocities (kinetic shear stress)
   double max_disp2 = 0;  // largest squared peculiar displacement since the last build
@@ -23,13 +19,18 @@ struct DriftSums {
 // First half kick, then the drift with the streaming velocity at the mid-point height;
 // accumulates the peculiar displacement for the neighbour-list criterion, advances the
 // images (box.shear_by) and wraps. Threads take contiguous rows; their partial sums are
-// added in thread order (deterministic for a given thread count).
+// added in thread order (deterministic for a given thread count). Simulation::sllod_step
+// calls the row version below from its own parallel region.
 DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate, int threads);
 
-// The same passes over the rows [begin, end) only, for a caller that runs its own team of
-// threads (Simulation::sllod_step). The kick-drift takes the box after its shear_by(shear_rate dt).
+// The same pass over the rows [begin, end) only, for a caller that runs its own team of
+// threads (Simulation::sllod_step); it takes the box after its shear_by(shear_rate dt).
 DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,
                                 std::size_t begin, std::size_t end);
+
+// Second half kick of the rows [begin, end). The SLLOD term couples u_x to u_y: here with the
+// updated y velocity (time-symmetric splitting; the first half kick uses the one at the start
+// of the step).
 void sllod_kick_second_rows(Particles& p, double half_dt, double shear_rate, std::size_t begin, std::size_t end);
 
 }  // namespace granular
