@@ -13,6 +13,11 @@ Usage: bench/lammps_compare.py [--granular build/granular] [--n 8000] [--phi 0.8
        bench/lammps_compare.py --output-cost [--n 8000 --steps 4000 ...]
        bench/lammps_compare.py --memory [--n 128000]
 
+With threads 1 and 2, two one-thread runs are also timed side by side (one per core): their
+summed speed over one run alone, in the same repeat, is the ceiling of a two-thread speed-up
+on this machine (a shared host can give two busy cores much less than twice one). Speed-ups
+are medians of the per-repeat ratios.
+
 --scaling: one thread, granular and LAMMPS at each N (steps = particle-steps / N), with the
 cost per particle-step relative to the first N. --output-cost: `granular run` with the default
 output intervals against the same run with output off. --memory: bytes per particle of the
@@ -37,6 +42,24 @@ def granular_run(binary, work, args, extra, threads, out, config="bench.toml"):
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     with h5py.File(out, "r") as f:
         return float(f["summary"].attrs["particle_steps_per_second"])
+
+
+def granular_side_by_side(binary, work, args, extra, outs):
+    """Two one-thread runs at the same time (one per core): their summed speed is what two
+    independent streams of work get from this machine now, the ceiling of a two-thread run."""
+    procs = []
+    for out in outs:
+        cmd = [binary, "run", os.path.join(work, "bench.toml"), "-o", out, "--overwrite", "--quiet",
+               "--threads", "1"] + sum((["--set", s] for s in extra), [])
+        procs.append(subprocess.Popen(cmd, stdout=subprocess.DEVNULL))
+    for p in procs:
+        if p.wait() != 0:
+            sys.exit("granular run failed in the side-by-side measurement")
+    total = 0.0
+    for out in outs:
+        with h5py.File(out, "r") as f:
+            total += float(f["summary"].attrs["particle_steps_per_second"])
+    return total
 
 
 def granular_bench(binary, work, init, steps, threads=1, repeats=1):
@@ -188,21 +211,42 @@ def main():
 
 
 def compare(args, work):
+    """Each repeat runs every thread count of both codes (and, with 1 and 2 threads, the
+    side-by-side pair) back to back, so the ratios within a repeat are taken minutes apart at
+    most: on a shared host the speed of a core drifts over minutes."""
     init, data = initial_state(args, work, args.n)
     extra = [f"system.initial={init}", f"protocol.steps={args.steps}"]
+    ours = {t: [] for t in args.threads}
+    theirs = {t: [] for t in args.threads}
+    pair = []
+    both = 1 in args.threads and 2 in args.threads
+    for _ in range(args.repeats):
+        for threads in args.threads:
+            ours[threads].append(granular_run(args.granular, work, args, extra, threads, os.path.join(work, "run.h5")))
+            theirs[threads].append(lammps_run(work, data, args, threads))
+        if both:
+            pair.append(granular_side_by_side(args.granular, work, args, extra,
+                                              [os.path.join(work, "side_a.h5"), os.path.join(work, "side_b.h5")]))
     results = {}
     for threads in args.threads:
-        ours, theirs = [], []
-        for _ in range(args.repeats):
-            ours.append(granular_run(args.granular, work, args, extra, threads, os.path.join(work, "run.h5")))
-            theirs.append(lammps_run(work, data, args, threads))
-        g, l = statistics.median(ours), statistics.median(theirs)
-        results[threads] = {"granular": g, "lammps": l, "ratio": g / l, "granular_all": ours, "lammps_all": theirs}
+        g, l = statistics.median(ours[threads]), statistics.median(theirs[threads])
+        results[threads] = {"granular": g, "lammps": l, "ratio": g / l, "granular_all": ours[threads],
+                            "lammps_all": theirs[threads]}
         print(f"N={args.n} phi={args.phi} mu={args.mu} rate={args.rate} threads/ranks={threads}: "
               f"granular {g:.3e}  LAMMPS {l:.3e} particle-steps/s  ratio {g / l:.2f}  "
               f"(medians of {args.repeats})", flush=True)
-    if 1 in results and 2 in results:
-        print(f"granular 2-thread speed-up: {results[2]['granular'] / results[1]['granular']:.2f}x")
+    if both:
+        speed_up = [b / a for a, b in zip(ours[1], ours[2])]
+        ceiling = [b / a for a, b in zip(ours[1], pair)]
+        lammps_up = [b / a for a, b in zip(theirs[1], theirs[2])]
+        results["two_threads"] = {"speed_up": statistics.median(speed_up), "speed_up_all": speed_up,
+                                  "side_by_side_all": pair, "ceiling": statistics.median(ceiling),
+                                  "ceiling_all": ceiling, "lammps_two_ranks": statistics.median(lammps_up)}
+        print(f"granular 2-thread speed-up {statistics.median(speed_up):.2f}x (repeats: "
+              + " ".join(f"{x:.2f}" for x in speed_up) + "); LAMMPS 2 ranks "
+              f"{statistics.median(lammps_up):.2f}x; two one-thread granular runs side by side "
+              f"{statistics.median(ceiling):.2f}x one run (repeats: " + " ".join(f"{x:.2f}" for x in ceiling)
+              + "), the most that two threads can get from this machine now", flush=True)
     return results
 
 
