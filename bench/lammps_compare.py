@@ -156,7 +156,9 @@ def scaling(args, work):
         rel = (1 / g) / (1 / rows[0]["granular"])
         print(f"{n:>8} {steps:>6} {g:>14.3e} {1e9 / g:>7.1f} {rel:>6.2f} {l:>12.3e} {g / l:>6.2f} {mem:>15.1f}", flush=True)
     costs = [1 / r["granular"] for r in rows]
-    print(f"cost per particle-step: max/min = {max(costs) / min(costs):.2f} over N = {args.scaling[0]}..{args.scaling[-1]}")
+    lammps_costs = [1 / r["lammps"] for r in rows]
+    print(f"cost per particle-step: max/min = {max(costs) / min(costs):.2f} over N = {args.scaling[0]}..{args.scaling[-1]} "
+          f"(LAMMPS on the same machine: {max(lammps_costs) / min(lammps_costs):.2f})")
     return rows
 
 
