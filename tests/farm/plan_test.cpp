@@ -12,8 +12,14 @@
 using namespace granular::farm;
 
 namespace {
+// A directory per test: ctest runs the tests of this file as parallel processes, and one
+// that rewrote a shared base.toml while another read it made the reader see defaults.
 std::string base_dir() {
-  const auto d = std::filesystem::path(FARM_TEST_DIR) / "plan_test";
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  std::string name = std::string(info->test_suite_name()) + "." + info->name();
+  for (char& c : name)
+    if (c == '/') c = '_';
+  const auto d = std::filesystem::path(FARM_TEST_DIR) / "plan_test" / name;
   std::filesystem::create_directories(d);
   std::ofstream(d / "base.toml") << "[system]\nN = 64\nphi = 0.82\nseed = 11\n[protocol]\nkind = \"sllod\"\n"
                                     "shear_rate = 1e-3\nsteps = 300\n";
