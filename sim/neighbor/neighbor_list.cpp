@@ -180,14 +180,32 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
     const double rc = p.radius[i] + p.radius[j] + skin_;
     if (dx * dx + dy * dy < rc * rc) partner_.push_back(static_cast<std::int32_t>(j));
   };
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!use_cells) {
-      for (std::size_t j = i + 1; j < n; ++j) consider(i, j);
-    } else {
-      const int cx = std::min(ncell - 1, static_cast<int>(p.x[i] / w));
-      const int cy = std::min(ncell - 1, static_cast<int>(p.y[i] / w));
-      // Cells are visited in a fixed order; within a cell particles are in memory order.
+  // Partners j > i only (half list). Particles of cell c occupy [cell_start_[c], cell_start_[c+1])
+  // in memory order, so each stencil cell is a range of rows: j starts at max(range start,
+  // i + 1), which skips the cells that lie wholly before i (the row below, the image above)
+  // without a test per candidate. The stencil of a cell is worked out once for its particles.
+  auto sort_partners = [&](std::size_t i, std::size_t first) {
+    // Canonical order of a particle's partners: by memory index.
+    std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(first), partner_.end());
+    start_[i + 1] = static_cast<std::int32_t>(partner_.size());
+  };
+  if (!use_cells) {
+    for (std::size_t i = 0; i < n; ++i) {
       const std::size_t first = partner_.size();
+      for (std::size_t j = i + 1; j < n; ++j) consider(i, j);
+      sort_partners(i, first);
+    }
+  } else {
+    struct Range {
+      std::int32_t begin, end;
+    };
+    Range stencil[11];
+    for (int cell = 0; cell < ncell * ncell; ++cell) {
+      const auto cb = static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(cell)]);
+      const auto ce = static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(cell) + 1]);
+      if (cb == ce) continue;
+      const int cy = cell / ncell, cx = cell % ncell;
+      int ranges = 0;
       for (int dyc = -1; dyc <= 1; ++dyc) {
         int row = cy + dyc;
         int c0 = cx - 1, count = 3;
@@ -200,19 +218,22 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
           c0 = static_cast<int>(std::floor(((cx - 1) * w + box.offset) / w));
           count = 4;
         }
-        for (int c = c0; c < c0 + count; ++c) {
-          const int col = ((c % ncell) + ncell) % ncell;
-          const auto cell = static_cast<std::size_t>(row * ncell + col);
-          for (auto j = cell_start_[cell]; j < cell_start_[cell + 1]; ++j)
-            if (static_cast<std::size_t>(j) > i) consider(i, static_cast<std::size_t>(j));
+        int col = ((c0 % ncell) + ncell) % ncell;
+        for (int k = 0; k < count; ++k, col = col + 1 == ncell ? 0 : col + 1) {
+          const auto c = static_cast<std::size_t>(row * ncell + col);
+          stencil[ranges++] = {cell_start_[c], cell_start_[c + 1]};
         }
       }
-      // Canonical order of a particle's partners: by memory index.
-      std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(first), partner_.end());
+      for (std::size_t i = cb; i < ce; ++i) {
+        const std::size_t first = partner_.size();
+        for (int r = 0; r < ranges; ++r)
+          for (auto j = std::max(static_cast<std::size_t>(stencil[r].begin), i + 1);
+               j < static_cast<std::size_t>(stencil[r].end); ++j)
+            consider(i, j);
+        sort_partners(i, first);
+      }
     }
-    start_[i + 1] = static_cast<std::int32_t>(partner_.size());
   }
-
   // Carry the tangential displacement over by partner id (either owner of the old pair).
   tangential_displacement_.assign(partner_.size(), 0.0);
   if (!old_partner_id_.empty()) {
