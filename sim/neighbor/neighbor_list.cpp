@@ -33,7 +33,7 @@ bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const 
 std::size_t NeighborList::memory_bytes() const {
   const std::size_t ints = start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
                            old_partner_id_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
-                           order_.capacity() + index_of_id_.capacity();
+                           order_.capacity() + index_of_id_.capacity() + candidates_.capacity();
   return ints * sizeof(std::int32_t) + (tangential_displacement_.capacity() + old_ut_.capacity()) * sizeof(double);
 }
 
@@ -174,38 +174,41 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
 
   start_.assign(n + 1, 0);
   partner_.clear();
-  auto consider = [&](std::size_t i, std::size_t j) {
-    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
-    box.minimum_image(dx, dy);
-    const double rc = p.radius[i] + p.radius[j] + skin_;
-    if (dx * dx + dy * dy < rc * rc) partner_.push_back(static_cast<std::int32_t>(j));
-  };
-  // Partners j > i only (half list). Particles of cell c occupy [cell_start_[c], cell_start_[c+1])
-  // in memory order, so each stencil cell is a range of rows: j starts at max(range start,
-  // i + 1), which skips the cells that lie wholly before i (the row below, the image above)
-  // without a test per candidate. The stencil of a cell is worked out once for its particles.
-  auto sort_partners = [&](std::size_t i, std::size_t first) {
-    // Canonical order of a particle's partners: by memory index.
-    std::sort(partner_.begin() + static_cast<std::ptrdiff_t>(first), partner_.end());
+
+  // Partners j > i only (half list), by memory index. Particles of cell c occupy
+  // [cell_start_[c], cell_start_[c+1]) in memory order, so a cell's stencil is a set of row
+  // ranges: they are gathered once per cell into one ascending list of candidates, and each
+  // particle of the cell scans the candidates after itself in one loop with a branch-free
+  // append. The partners come out sorted, and no test is spent on the cells wholly before i
+  // (the row below, the image above).
+  auto partners_from = [&](std::size_t i, const std::int32_t* cand, std::size_t count) {
+    const std::size_t first = partner_.size();
+    partner_.resize(first + count);
+    std::int32_t* out = partner_.data() + first;
+    std::size_t kept = 0;
+    const double xi = p.x[i], yi = p.y[i], ri = p.radius[i];
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto j = static_cast<std::size_t>(cand[k]);
+      double dx = xi - p.x[j], dy = yi - p.y[j];
+      box.minimum_image(dx, dy);
+      const double rc = ri + p.radius[j] + skin_;
+      out[kept] = cand[k];
+      kept += (dx * dx + dy * dy < rc * rc) ? 1 : 0;
+    }
+    partner_.resize(first + kept);
     start_[i + 1] = static_cast<std::int32_t>(partner_.size());
   };
   if (!use_cells) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t first = partner_.size();
-      for (std::size_t j = i + 1; j < n; ++j) consider(i, j);
-      sort_partners(i, first);
-    }
+    candidates_.resize(n);
+    for (std::size_t j = 0; j < n; ++j) candidates_[j] = static_cast<std::int32_t>(j);
+    for (std::size_t i = 0; i < n; ++i) partners_from(i, candidates_.data() + i + 1, n - i - 1);
   } else {
-    struct Range {
-      std::int32_t begin, end;
-    };
-    Range stencil[11];
     for (int cell = 0; cell < ncell * ncell; ++cell) {
       const auto cb = static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(cell)]);
       const auto ce = static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(cell) + 1]);
       if (cb == ce) continue;
       const int cy = cell / ncell, cx = cell % ncell;
-      int ranges = 0;
+      candidates_.clear();
       for (int dyc = -1; dyc <= 1; ++dyc) {
         int row = cy + dyc;
         int c0 = cx - 1, count = 3;
@@ -221,16 +224,23 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
         int col = ((c0 % ncell) + ncell) % ncell;
         for (int k = 0; k < count; ++k, col = col + 1 == ncell ? 0 : col + 1) {
           const auto c = static_cast<std::size_t>(row * ncell + col);
-          stencil[ranges++] = {cell_start_[c], cell_start_[c + 1]};
+          for (auto j = std::max(cell_start_[c], static_cast<std::int32_t>(cb)); j < cell_start_[c + 1]; ++j)
+            candidates_.push_back(j);
         }
       }
+      // Nearly sorted already (rows in order, columns in order but for the wrap).
+      std::int32_t* const v = candidates_.data();
+      for (std::size_t k = 1; k < candidates_.size(); ++k) {
+        const std::int32_t x = v[k];
+        std::size_t m = k;
+        for (; m > 0 && v[m - 1] > x; --m) v[m] = v[m - 1];
+        v[m] = x;
+      }
+      // Candidates are >= cb; particle i of the cell takes those > i.
+      std::size_t k0 = 0;
       for (std::size_t i = cb; i < ce; ++i) {
-        const std::size_t first = partner_.size();
-        for (int r = 0; r < ranges; ++r)
-          for (auto j = std::max(static_cast<std::size_t>(stencil[r].begin), i + 1);
-               j < static_cast<std::size_t>(stencil[r].end); ++j)
-            consider(i, j);
-        sort_partners(i, first);
+        while (k0 < candidates_.size() && static_cast<std::size_t>(v[k0]) <= i) ++k0;
+        partners_from(i, v + k0, candidates_.size() - k0);
       }
     }
   }

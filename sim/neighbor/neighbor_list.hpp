@@ -77,7 +77,7 @@ class NeighborList {
   std::vector<std::int32_t> old_start_, old_partner_id_;
   std::vector<double> old_ut_;
   // Scratch kept between builds (no allocation in steady state).
-  std::vector<std::int32_t> cell_of_, cell_start_, order_, index_of_id_;
+  std::vector<std::int32_t> cell_of_, cell_start_, order_, index_of_id_, candidates_;
 };
 
 }  // namespace granular
