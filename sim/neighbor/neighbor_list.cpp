@@ -32,9 +32,11 @@ bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const 
 
 std::size_t NeighborList::memory_bytes() const {
   const std::size_t ints = start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
+                           prev_start_.capacity() + prev_partner_.capacity() +
                            old_partner_id_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
                            order_.capacity() + index_of_id_.capacity() + candidates_.capacity();
-  return ints * sizeof(std::int32_t) + (tangential_displacement_.capacity() + old_ut_.capacity()) * sizeof(double);
+  return ints * sizeof(std::int32_t) +
+         (tangential_displacement_.capacity() + old_ut_.capacity() + prev_ut_.capacity()) * sizeof(double);
 }
 
 void NeighborList::save_history(const Particles& p) {
@@ -141,7 +143,16 @@ void NeighborList::export_history(const Particles& p, std::vector<std::int64_t>&
 
 void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain) {
   const std::size_t n = p.size();
-  save_history(p);
+  // With a list in the current rows the history is carried over by rows (below); otherwise
+  // (first build, or a history seeded by import_history) by ids.
+  const bool carry_by_rows = start_.size() == n + 1 && old_partner_id_.empty();
+  if (carry_by_rows) {
+    prev_start_.swap(start_);
+    prev_partner_.swap(partner_);
+    prev_ut_.swap(tangential_displacement_);
+  } else {
+    save_history(p);
+  }
   const double L = box.length;
   const double reach = max_diameter_ + skin_;
   const int nc = static_cast<int>(std::floor(L / reach));
@@ -244,9 +255,24 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
       }
     }
   }
-  // Carry the tangential displacement over by partner id (either owner of the old pair).
+  // Carry the tangential displacement over. By rows: new row k was row order_[k] of the old
+  // list, which held the pair under the lower of the two old rows.
   tangential_displacement_.assign(partner_.size(), 0.0);
-  if (!old_partner_id_.empty()) {
+  if (carry_by_rows) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::int32_t oi = order_[i];
+      for (auto k = start_[i]; k < start_[i + 1]; ++k) {
+        const std::int32_t oj = order_[static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)])];
+        const auto lo = static_cast<std::size_t>(std::min(oi, oj));
+        const std::int32_t hi = std::max(oi, oj);
+        for (auto q = prev_start_[lo]; q < prev_start_[lo + 1]; ++q)
+          if (prev_partner_[static_cast<std::size_t>(q)] == hi) {
+            tangential_displacement_[static_cast<std::size_t>(k)] = prev_ut_[static_cast<std::size_t>(q)];
+            break;
+          }
+      }
+    }
+  } else if (!old_partner_id_.empty()) {  // by ids (either owner of the old pair)
     auto find = [&](std::int32_t a, std::int32_t b, double& out) {
       for (auto k = old_start_[static_cast<std::size_t>(a)]; k < old_start_[static_cast<std::size_t>(a) + 1]; ++k)
         if (old_partner_id_[static_cast<std::size_t>(k)] == b) {

@@ -73,7 +73,10 @@ class NeighborList {
   std::int64_t builds_ = 0;
   std::vector<std::int32_t> start_, partner_, owner_;
   std::vector<double> tangential_displacement_;
-  // History carried across a build, as CSR keyed by owner id.
+  // The list before a build, in the rows before its sort (the history is carried over by rows).
+  std::vector<std::int32_t> prev_start_, prev_partner_;
+  std::vector<double> prev_ut_;
+  // History carried across a build, as CSR keyed by owner id (first build, import_history).
   std::vector<std::int32_t> old_start_, old_partner_id_;
   std::vector<double> old_ut_;
   // Scratch kept between builds (no allocation in steady state).
