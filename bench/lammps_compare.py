@@ -62,9 +62,9 @@ def granular_side_by_side(binary, work, args, extra, outs):
     return total
 
 
-def granular_bench(binary, work, init, steps, threads=1, repeats=1):
+def granular_bench(binary, work, init, steps, threads=1, repeats=1, sets=()):
     cmd = [binary, os.path.join(work, "bench.toml"), "--set", f"system.initial={init}", "--steps", str(steps),
-           "--threads", str(threads), "--repeats", str(repeats)]
+           "--threads", str(threads), "--repeats", str(repeats)] + sum((["--set", s] for s in sets), [])
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
@@ -200,8 +200,11 @@ def main():
         result = {"output_cost": output_cost(args, work)}
     elif args.memory:
         init, _ = initial_state(args, work, args.n)
-        b = granular_bench(bench_binary(args), work, init, 200)
-        print(f"N={args.n}: bytes per particle (vector capacities after 200 steps): " +
+        # Sheared fast enough that the list is rebuilt within the 200 steps: a rebuild keeps the
+        # old list aside (its history is carried over by rows), and that buffer counts too.
+        b = granular_bench(bench_binary(args), work, init, 200, sets=["protocol.shear_rate=1e-2"])
+        print(f"N={args.n}: bytes per particle (vector capacities after 200 steps at rate 1e-2, "
+              f"{b['list_builds']} list rebuilds): " +
               ", ".join(f"{k} {v:.1f}" for k, v in b["bytes_per_particle"].items()) +
               f"; {b['pairs_per_particle']:.2f} list pairs per particle")
         result = {"memory": b}
