@@ -150,7 +150,8 @@ def scaling(args, work):
             ours.append(granular_run(args.granular, work, args, extra, 1, os.path.join(work, "run.h5")))
             theirs.append(lammps_run(work, data, args, 1, steps))
         g, l = statistics.median(ours), statistics.median(theirs)
-        mem = granular_bench(bench_binary(args), work, init, min(steps, 200))["bytes_per_particle"]["total"]
+        mem = granular_bench(bench_binary(args), work, init, 200,
+                             sets=["protocol.shear_rate=1e-2"])["bytes_per_particle"]["total"]  # with rebuilds, as --memory
         rows.append({"N": n, "steps": steps, "granular": g, "lammps": l, "ratio": g / l, "bytes_per_particle": mem,
                      "granular_all": ours, "lammps_all": theirs})
         rel = (1 / g) / (1 / rows[0]["granular"])
