@@ -1,0 +1,73 @@
+#!/usr/bin/env python3
+"""Paired A/B speed comparison of two granular builds on a noisy shared host.
+
+Usage: bench/ab_compare.py BUILD_A/granular BUILD_B/granular [--n 8000 32000] [--phi 0.82]
+          [--mu 1] [--rate 1e-4] [--rounds 3] [--particle-steps 1.2e7]
+
+Each round runs the simulator loop of A (BUILD_A/granular_bench) on core 0 and that of B on
+core 1 at the same time, then swaps the cores; the round's ratio B/A is the geometric mean of
+the two. Both runs see the same spell of the host, and the swap cancels a slower core: on this
+project's 2-core VM that makes a 2% difference visible, which medians of runs taken one
+after the other are not (the host drifts by 30% within minutes). The two runs share the
+memory bandwidth, so the ratio is that of two busy cores. Prints the median ratio over the
+rounds (> 1: B is faster) and each round's ratio.
+"""
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import tempfile
+
+import lammps_compare as lc
+
+
+def start(bench, cpu, work, init, steps):
+    cmd = ["taskset", "-c", str(cpu), bench, os.path.join(work, "bench.toml"), "--set", f"system.initial={init}",
+           "--steps", str(steps), "--repeats", "1"]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+
+
+def speed(proc):
+    out, _ = proc.communicate()
+    if proc.returncode != 0:
+        raise SystemExit("granular_bench failed")
+    return json.loads(out.strip().splitlines()[-1])["particle_steps_per_second"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("a", help="granular binary of build A (its granular_bench sits beside it)")
+    ap.add_argument("b", help="granular binary of build B")
+    ap.add_argument("--n", type=int, nargs="+", default=[8000])
+    ap.add_argument("--phi", type=float, default=0.82)
+    ap.add_argument("--mu", type=float, default=1.0)
+    ap.add_argument("--rate", type=float, default=1e-4)
+    ap.add_argument("--skin", type=float, default=0.2)
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--particle-steps", type=float, default=1.2e7, help="work per run")
+    args = ap.parse_args()
+    args.granular = args.a  # the initial states come from build A
+    bench_a, bench_b = (os.path.join(os.path.dirname(os.path.abspath(x)), "granular_bench") for x in (args.a, args.b))
+    work = tempfile.mkdtemp(prefix="granular-ab-")
+    for n in args.n:
+        init, _ = lc.initial_state(args, work, n)
+        steps = max(100, int(round(args.particle_steps / n)))
+        ratios, sa, sb = [], [], []
+        for _ in range(args.rounds):
+            pa, pb = start(bench_a, 0, work, init, steps), start(bench_b, 1, work, init, steps)
+            a0, b1 = speed(pa), speed(pb)
+            pb, pa = start(bench_b, 0, work, init, steps), start(bench_a, 1, work, init, steps)
+            b0, a1 = speed(pb), speed(pa)
+            ratios.append(math.sqrt((b1 / a0) * (b0 / a1)))
+            sa += [a0, a1]
+            sb += [b0, b1]
+        print(f"N={n} rate={args.rate}: B/A = {statistics.median(ratios):.3f} (rounds: "
+              + " ".join(f"{x:.3f}" for x in ratios)
+              + f"); A {statistics.median(sa):.3e}, B {statistics.median(sb):.3e} particle-steps/s "
+              f"(two busy cores)", flush=True)
+
+
+if __name__ == "__main__":
+    main()
