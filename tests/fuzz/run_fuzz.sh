@@ -3,6 +3,8 @@
 # corpus (tests/fuzz/corpus/<target>, which stays untouched); a ctest test of the main build.
 #   run_fuzz.sh SOURCE_DIR BUILD_DIR SECONDS [TARGET...]
 # Fails on any finding: the crashing input is kept as BUILD_DIR/findings/<target>/crash-*.
+# (The listings of a finding's frames end in `|| true`: under pipefail a trace with no frame,
+# such as a timeout with an empty stack, made grep fail and ended the whole run with exit 1.)
 set -euo pipefail
 src=$1 build=$2 seconds=$3
 shift 3
@@ -61,7 +63,7 @@ for t in "${targets[@]}"; do
     elif grep -q 'libhdf5' <<<"$top" && grep -q 'SEGV\|BUS\|heap-buffer-overflow\|heap-use-after-free\|stack-buffer-overflow\|memcpy-param-overlap\|FPE' "$crash.trace"; then
       upstream=$((upstream + 1))
       echo "run_fuzz: fuzz_$t: crash inside libhdf5 (upstream defect, not ours): $(basename "$crash")"
-      grep -m6 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /'
+      grep -m6 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /' || true
     # Ours: an uncaught exception, a UBSan report, or a crashing frame in granular's own
     # code (a granular:: function or a source file of this tree). Anything else failed
     # inside a library or with no frame (libhdf5, built without frame pointers, reading a
@@ -71,11 +73,11 @@ for t in "${targets[@]}"; do
          grep -q -e 'granular::' -e "$src/" <<<"$top"; then
       ours=$((ours + 1))
       echo "run_fuzz: fuzz_$t FOUND A PROBLEM in granular (input kept in $crash):"
-      grep -E "ERROR|SUMMARY|#[0-9]+ 0x|uncaught|terminate|what\(\)" "$crash.trace" | head -30
+      grep -E "ERROR|SUMMARY|#[0-9]+ 0x|uncaught|terminate|what\(\)" "$crash.trace" | head -30 || true
     else
       upstream=$((upstream + 1))
       echo "run_fuzz: fuzz_$t: failure outside granular's code (upstream, not ours): $(basename "$crash")"
-      grep -m4 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /'
+      grep -m4 -E '^ +#[0-9]+ ' "$crash.trace" | sed 's/^/    /' || true
     fi
   done
   echo "run_fuzz: fuzz_$t: ${runs:-?} executions in $seconds s, $ours findings in granular, $upstream crashes inside libhdf5"
