@@ -39,30 +39,6 @@ std::size_t NeighborList::memory_bytes() const {
          (tangential_displacement_.capacity() + old_ut_.capacity() + prev_ut_.capacity()) * sizeof(double);
 }
 
-void NeighborList::save_history(const Particles& p) {
-  const std::size_t n = p.size();
-  old_start_.assign(n + 1, 0);
-  if (start_.size() != n + 1) {  // no list yet: keep whatever import_history seeded
-    if (old_partner_id_.empty()) old_start_.assign(n + 1, 0);
-    return;
-  }
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto k = start_[i]; k < start_[i + 1]; ++k)
-      if (tangential_displacement_[static_cast<std::size_t>(k)] != 0.0) ++old_start_[static_cast<std::size_t>(p.id[i]) + 1];
-  std::partial_sum(old_start_.begin(), old_start_.end(), old_start_.begin());
-  old_partner_id_.assign(static_cast<std::size_t>(old_start_[n]), 0);
-  old_ut_.assign(static_cast<std::size_t>(old_start_[n]), 0.0);
-  std::vector<std::int32_t> fill(old_start_.begin(), old_start_.end() - 1);
-  for (std::size_t i = 0; i < n; ++i)
-    for (auto k = start_[i]; k < start_[i + 1]; ++k) {
-      const double ut = tangential_displacement_[static_cast<std::size_t>(k)];
-      if (ut == 0.0) continue;
-      const auto slot = static_cast<std::size_t>(fill[static_cast<std::size_t>(p.id[i])]++);
-      old_partner_id_[slot] = p.id[static_cast<std::size_t>(partner_[static_cast<std::size_t>(k)])];
-      old_ut_[slot] = ut;
-    }
-}
-
 NeighborList::Saved NeighborList::save() const {
   Saved s;
   s.start.assign(start_.begin(), start_.end());
@@ -143,15 +119,13 @@ void NeighborList::export_history(const Particles& p, std::vector<std::int64_t>&
 
 void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain) {
   const std::size_t n = p.size();
-  // With a list in the current rows the history is carried over by rows (below); otherwise
-  // (first build, or a history seeded by import_history) by ids.
-  const bool carry_by_rows = start_.size() == n + 1 && old_partner_id_.empty();
+  // With a list in the current rows the history is carried over by rows (below); without one
+  // (first build, or after import_history, which drops the list) by the ids it seeded.
+  const bool carry_by_rows = start_.size() == n + 1;
   if (carry_by_rows) {
     prev_start_.swap(start_);
     prev_partner_.swap(partner_);
     prev_ut_.swap(tangential_displacement_);
-  } else {
-    save_history(p);
   }
   const double L = box.length;
   const double reach = max_diameter_ + skin_;

@@ -66,7 +66,6 @@ class NeighborList {
                       std::size_t n_particles);
 
  private:
-  void save_history(const Particles& p);
   void index_owners();
   double skin_ = 0.2, max_diameter_ = 1.0;
   double strain_at_build_ = 0.0;
@@ -76,7 +75,7 @@ class NeighborList {
   // The list before a build, in the rows before its sort (the history is carried over by rows).
   std::vector<std::int32_t> prev_start_, prev_partner_;
   std::vector<double> prev_ut_;
-  // History carried across a build, as CSR keyed by owner id (first build, import_history).
+  // History seeded by import_history, as CSR keyed by owner id, for the next build.
   std::vector<std::int32_t> old_start_, old_partner_id_;
   std::vector<double> old_ut_;
   // Scratch kept between builds (no allocation in steady state).

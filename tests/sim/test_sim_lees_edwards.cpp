@@ -199,6 +199,36 @@ TEST(ContactHistory, SurvivesAForcedRebuild) {
   EXPECT_GT(checked, 1000u);
 }
 
+// A run started from another file's state seeds the list with that file's contacts by ids
+// (NeighborList::import_history, as state_io does) and rebuilds: every listed pair must come
+// out with the u_t it had, not with a fresh spring.
+TEST(ContactHistory, ImportedHistoryIsCarriedIntoTheFirstBuild) {
+  LeesEdwardsBox box;
+  Particles p = random_particles(600, 0.85, 9, 0.125, box);
+  box.shear_by(0.4);
+  NeighborList source(0.2, 1.0);
+  source.build(p, box, 0.4);
+  auto& ut = source.tangential_displacement();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto k = source.start()[i]; k < source.start()[i + 1]; ++k)
+      ut[static_cast<std::size_t>(k)] = planted_ut(p.id[i], p.id[static_cast<std::size_t>(source.partner()[static_cast<std::size_t>(k)])]);
+  std::vector<std::int64_t> ids;
+  std::vector<double> saved;
+  source.export_history(p, ids, saved);
+  ASSERT_GT(saved.size(), 1000u);
+  NeighborList list(0.2, 1.0);
+  list.import_history(ids, saved, p.size());
+  list.build(p, box, 0.4);
+  std::size_t checked = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (auto k = list.start()[i]; k < list.start()[i + 1]; ++k) {
+      const auto a = p.id[i], b = p.id[static_cast<std::size_t>(list.partner()[static_cast<std::size_t>(k)])];
+      EXPECT_EQ(list.tangential_displacement()[static_cast<std::size_t>(k)], planted_ut(a, b)) << a << "-" << b;
+      ++checked;
+    }
+  EXPECT_EQ(checked, saved.size());
+}
+
 namespace {
 // Two disks brought into a sticking contact by the shear flow itself (relative lab velocity
 // rate * dy), with a common drift u_y so that the pair moves in y; placed at height y_c.
