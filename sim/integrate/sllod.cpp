@@ -1,9 +1,6 @@
 #include "sim/integrate/sllod.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
-#include <vector>
 
 // The per-grain loops have no branch (the wrap is written with selects), so they vectorise;
 // the clones for wider vector units give the same bits: this file is compiled without
@@ -17,11 +14,6 @@
 
 namespace granular {
 namespace {
-
-// Rows [begin, end) of thread t out of nt: the static split every pass uses.
-std::size_t thread_row(std::size_t n, int t, int nt) {
-  return n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-}
 
 struct KickDriftArrays {
   double *x, *y, *ux, *uy, *om, *dxs, *dys;
@@ -108,25 +100,6 @@ DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt
       s.max_disp2 = std::max(s.max_disp2, a.dxs[i] * a.dxs[i] + a.dys[i] * a.dys[i]);
       if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
     }
-  }
-  return s;
-}
-
-DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate, int threads) {
-  const std::size_t n = p.size();
-  box.shear_by(shear_rate * dt);  // the drift does not read the offset; the wrap needs the new one
-  const LeesEdwardsBox b = box;
-  if (threads <= 1) return sllod_kick_drift_rows(p, b, dt, shear_rate, 0, n);
-  std::vector<DriftSums> part(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
-  {
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    part[static_cast<std::size_t>(t)] = sllod_kick_drift_rows(p, b, dt, shear_rate, thread_row(n, t, nt), thread_row(n, t + 1, nt));
-  }
-  DriftSums s;
-  for (const DriftSums& q : part) {
-    s.sum_uxuy += q.sum_uxuy;
-    s.max_disp2 = std::max(s.max_disp2, q.max_disp2);
   }
   return s;
 }

@@ -16,15 +16,11 @@ struct DriftSums {
   double max_disp2 = 0;  // largest squared peculiar displacement since the last build
 };
 
-// First half kick, then the drift with the streaming velocity at the mid-point height;
-// accumulates the peculiar displacement for the neighbour-list criterion, advances the
-// images (box.shear_by) and wraps. Threads take contiguous rows; their partial sums are
-// added in thread order (deterministic for a given thread count). Simulation::sllod_step
-// calls the row version below from its own parallel region.
-DriftSums sllod_kick_drift(Particles& p, LeesEdwardsBox& box, double dt, double shear_rate, int threads);
-
-// The same pass over the rows [begin, end) only, for a caller that runs its own team of
-// threads (Simulation::sllod_step); it takes the box after its shear_by(shear_rate dt).
+// First half kick, then the drift with the streaming velocity at the mid-point height, for
+// the rows [begin, end); accumulates the peculiar displacement for the neighbour-list
+// criterion and wraps. It takes the box after its shear_by(shear_rate dt). A pass over all
+// rows is this over [0, N); Simulation::sllod_step gives each thread of its team its rows
+// and adds the partial sums in thread order (deterministic for a given thread count).
 DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,
                                 std::size_t begin, std::size_t end);
 
