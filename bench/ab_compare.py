@@ -24,8 +24,7 @@ import lammps_compare as lc
 
 
 def start(bench, cpu, work, init, steps):
-    cmd = ["taskset", "-c", str(cpu), bench, os.path.join(work, "bench.toml"), "--set", f"system.initial={init}",
-           "--steps", str(steps), "--repeats", "1"]
+    cmd = ["taskset", "-c", str(cpu)] + lc.bench_cmd(bench, work, init, steps)
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
 
 

@@ -36,36 +36,41 @@ import tempfile
 import h5py
 
 
-def granular_run(binary, work, args, extra, threads, out, config="bench.toml"):
-    cmd = [binary, "run", os.path.join(work, config), "-o", out, "--overwrite", "--quiet",
-           "--threads", str(threads)] + sum((["--set", s] for s in extra), [])
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+def run_cmd(binary, work, extra, threads, out, config="bench.toml"):
+    """`granular run` of the bench config with output off, the --set overrides `extra`."""
+    return [binary, "run", os.path.join(work, config), "-o", out, "--overwrite", "--quiet",
+            "--threads", str(threads)] + sum((["--set", s] for s in extra), [])
+
+
+def run_speed(out):
     with h5py.File(out, "r") as f:
         return float(f["summary"].attrs["particle_steps_per_second"])
+
+
+def granular_run(binary, work, args, extra, threads, out, config="bench.toml"):
+    subprocess.run(run_cmd(binary, work, extra, threads, out, config), check=True, stdout=subprocess.DEVNULL)
+    return run_speed(out)
 
 
 def granular_side_by_side(binary, work, args, extra, outs):
     """Two one-thread runs at the same time (one per core): their summed speed is what two
     independent streams of work get from this machine now, the ceiling of a two-thread run."""
-    procs = []
-    for out in outs:
-        cmd = [binary, "run", os.path.join(work, "bench.toml"), "-o", out, "--overwrite", "--quiet",
-               "--threads", "1"] + sum((["--set", s] for s in extra), [])
-        procs.append(subprocess.Popen(cmd, stdout=subprocess.DEVNULL))
+    procs = [subprocess.Popen(run_cmd(binary, work, extra, 1, out), stdout=subprocess.DEVNULL) for out in outs]
     for p in procs:
         if p.wait() != 0:
             sys.exit("granular run failed in the side-by-side measurement")
-    total = 0.0
-    for out in outs:
-        with h5py.File(out, "r") as f:
-            total += float(f["summary"].attrs["particle_steps_per_second"])
-    return total
+    return sum(run_speed(out) for out in outs)
+
+
+def bench_cmd(binary, work, init, steps, threads=1, repeats=1, sets=()):
+    """The simulator loop alone (granular_bench) from the state `init`."""
+    return [binary, os.path.join(work, "bench.toml"), "--set", f"system.initial={init}", "--steps", str(steps),
+            "--threads", str(threads), "--repeats", str(repeats)] + sum((["--set", s] for s in sets), [])
 
 
 def granular_bench(binary, work, init, steps, threads=1, repeats=1, sets=()):
-    cmd = [binary, os.path.join(work, "bench.toml"), "--set", f"system.initial={init}", "--steps", str(steps),
-           "--threads", str(threads), "--repeats", str(repeats)] + sum((["--set", s] for s in sets), [])
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    out = subprocess.run(bench_cmd(binary, work, init, steps, threads, repeats, sets), check=True,
+                         capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
 
