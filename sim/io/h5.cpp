@@ -1,5 +1,6 @@
 #include "h5.hpp"
 
+#include <algorithm>
 #include <numeric>
 
 namespace granular::h5 {
@@ -12,6 +13,33 @@ std::string join(const std::string& a, const std::string& b) {
 
 hsize_t product(const std::vector<hsize_t>& s) {
   return std::accumulate(s.begin(), s.end(), hsize_t{1}, std::multiplies<>());
+}
+
+// A damaged file can claim any extent or element size. Before allocating for a read, refuse a
+// claim that the file cannot hold: our datasets are unfiltered, so all their bytes are in the
+// file; a filtered one (repacked with deflate elsewhere) may expand up to deflate's ~1032:1.
+// Without this a flipped byte in a dimension became a terabyte allocation (fuzz_h5md).
+void check_claim(const std::string& file, const std::string& object, hid_t any_id,
+                 const std::vector<hsize_t>& extent, std::size_t element_size, bool filtered) {
+  hsize_t bytes = element_size;
+  bool overflow = false;
+  for (hsize_t e : extent) overflow |= __builtin_mul_overflow(bytes, e, &bytes);
+  hsize_t file_size = 0;
+  hid_t f = H5Iget_file_id(any_id);
+  if (f >= 0) {
+    H5Fget_filesize(f, &file_size);
+    H5Fclose(f);
+  }
+  const hsize_t limit = filtered ? file_size * 1100 : file_size;
+  if (overflow || bytes > limit)
+    throw Error(file, object,
+                "claims " + (overflow ? std::string("more than 2^64") : std::to_string(bytes)) +
+                    " bytes, more than the file's " + std::to_string(file_size) + " can hold (file damaged?)");
+}
+
+bool has_filters(hid_t dataset) {
+  Handle dcpl(H5Dget_create_plist(dataset), H5Pclose);
+  return dcpl && H5Pget_nfilters(dcpl.get()) > 0;
 }
 
 // HDF5 prints its error stack to stderr by default; we report our own errors instead.
@@ -182,6 +210,9 @@ std::string Location::attr_string(const std::string& name) const {
     return out;
   }
   std::size_t n = H5Tget_size(ft.get());
+  // A zero size (a damaged type) makes libhdf5's read divide by zero (SIGFPE).
+  if (n == 0) throw Error(file_, path_ + "@" + name, "string type of size 0 (file damaged?)");
+  check_claim(file_, path_ + "@" + name, a.get(), {}, n, false);
   std::string out(n, '\0');
   Handle t(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(t.get(), n);
@@ -269,6 +300,8 @@ std::vector<T> read_all(const Location& loc, const std::string& name, hid_t memt
   H5T_class_t c = H5Tget_class(ft.get());
   if (c != H5T_FLOAT && c != H5T_INTEGER)
     throw Error(loc.file(), loc.child_path(name), "dataset is not numeric");
+  check_claim(loc.file(), loc.child_path(name), d.get(), s, std::max<std::size_t>(H5Tget_size(ft.get()), 1),
+              has_filters(d.get()));
   std::vector<T> out(product(s));
   if (!out.empty() && H5Dread(d.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw Error(loc.file(), loc.child_path(name), "cannot read dataset (file damaged?)");
@@ -304,6 +337,8 @@ std::string Location::read_string(const std::string& name) const {
     return out;
   }
   std::size_t n = H5Tget_size(ft.get());
+  if (n == 0) throw Error(file_, child_path(name), "string type of size 0 (file damaged?)");
+  check_claim(file_, child_path(name), d.get(), {}, n, has_filters(d.get()));
   std::string out(n, '\0');
   if (H5Dread(d.get(), ft.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw Error(file_, child_path(name), "cannot read string");
@@ -372,6 +407,9 @@ std::vector<double> Location::read_rows_double(const std::string& name, hsize_t 
   std::vector<hsize_t> start(dims.size(), 0), count = dims;
   start[0] = first;
   count[0] = count_rows;
+  Handle ft(H5Dget_type(d.get()), H5Tclose);
+  check_claim(file_, child_path(name), d.get(), count, std::max<std::size_t>(H5Tget_size(ft.get()), 1),
+              has_filters(d.get()));
   H5Sselect_hyperslab(fsp.get(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
   Handle msp(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), H5Sclose);
   std::vector<double> out(product(count));

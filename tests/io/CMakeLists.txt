@@ -1,4 +1,4 @@
-add_executable(test_io test_h5md_roundtrip.cpp)
+add_executable(test_io test_h5md_roundtrip.cpp test_h5_claims.cpp)
 target_link_libraries(test_io granular_h5md GTest::gtest_main)
 gtest_discover_tests(test_io PROPERTIES LABELS "unit;io")
 
