@@ -42,11 +42,14 @@ for t in "${targets[@]}"; do
     ASAN_OPTIONS=$ASAN_OPTIONS:fast_unwind_on_malloc=0 \
       "$build/fuzz_$t" -timeout=30 -rss_limit_mb=2048 "$crash" > "$crash.trace" 2>&1 || true
     # The crashing frame: the first frame of the report's first stack that is not the
-    # sanitizer runtime or libc (an overflow inside libhdf5 shows as frame #0
-    # __interceptor_memcpy called from libhdf5). Only memory errors whose crashing frame is
-    # inside libhdf5 count as upstream; a trap, an uncaught exception or a leak is ours.
+    # sanitizer runtime, libc or the C++ standard library's templates (an overflow inside
+    # libhdf5 shows as frame #0 __interceptor_memcpy called from libhdf5; an out-of-memory in
+    # a std::vector that our reader sized from the file shows as operator new and
+    # std::allocator frames in include/c++, above our read_all). Only memory errors whose
+    # crashing frame is inside libhdf5 count as upstream; a trap, an uncaught exception or a
+    # leak is ours.
     top=$(sed -n '/^ *#0 /,/^$/p' "$crash.trace" | grep -E '^ +#[0-9]+ ' |
-          grep -v -E '__interceptor_|__asan|__sanitizer|__ubsan|/libc\.so|libasan|libubsan|\(/[^)]*fuzz_[a-z0-9]*\+0x' |
+          grep -v -E '__interceptor_|__asan|__sanitizer|__ubsan|/libc\.so|libasan|libubsan|/include/c\+\+/|libstdc\+\+|\(/[^)]*fuzz_[a-z0-9]*\+0x' |
           head -1 || true)
     # A leak: libhdf5 leaks its metadata-cache entries when an H5*open fails on a corrupted
     # file (no id comes back for us to close), and in fork mode those leaks add up to an
