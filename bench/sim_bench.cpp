@@ -35,12 +35,12 @@ int main(int argc, char** argv) {
   const std::int64_t series = config.output.series_interval;
   std::vector<double> speeds;
   std::size_t state_bytes = 0, list_bytes = 0, scratch_bytes = 0, pairs = 0;
-  std::int64_t builds = 0;
+  std::int64_t builds = 0, measurements = 0;
   for (int r = 0; r < std::max(1, repeats); ++r) {
     granular::Simulation sim = initial;
     sim.params().threads = threads;
     sim.refresh_forces(rate, true);
-    const std::int64_t builds0 = sim.neighbors().builds();
+    const std::int64_t builds0 = sim.neighbors().builds(), measurements0 = sim.displacement_measurements();
     const auto t0 = std::chrono::steady_clock::now();
     for (long long s = 0; s < steps; ++s) {
       const bool observe = (sim.step + 1) % series == 0;
@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
     scratch_bytes = sim.pair_forces().memory_bytes();
     pairs = sim.neighbors().pair_count();
     builds = sim.neighbors().builds() - builds0;
+    measurements = sim.displacement_measurements() - measurements0;
   }
   std::vector<double> sorted = speeds;
   std::sort(sorted.begin(), sorted.end());
@@ -62,8 +63,9 @@ int main(int argc, char** argv) {
               n, steps, threads, sorted[sorted.size() / 2]);
   for (std::size_t k = 0; k < speeds.size(); ++k) std::printf("%s%.6e", k ? ", " : "", speeds[k]);
   std::printf("], \"bytes_per_particle\": {\"state\": %.1f, \"neighbour_and_history\": %.1f, \"force_scratch\": %.1f, "
-              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld}\n",
+              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld, \"displacement_measurements\": %lld}\n",
               double(state_bytes) / n, double(list_bytes) / n, double(scratch_bytes) / n,
-              double(state_bytes + list_bytes + scratch_bytes) / n, double(pairs) / n, static_cast<long long>(builds));
+              double(state_bytes + list_bytes + scratch_bytes) / n, double(pairs) / n, static_cast<long long>(builds),
+              static_cast<long long>(measurements));
   return 0;
 }

@@ -14,7 +14,7 @@ struct Particles {
   std::vector<double> torque;        // total contact torque on i
   std::vector<double> radius;        // sigma_i / 2
   std::vector<double> inv_inertia;   // 1 / I_i
-  std::vector<double> disp_x, disp_y;  // peculiar displacement since the last neighbour build
+  std::vector<double> build_x, build_y;  // position at the last neighbour build (skin criterion)
   std::vector<std::int32_t> species; // 0..3 for diameters 0.7, 0.8, 0.9, 1.0
   std::vector<std::int32_t> id;      // stable identity 0..N-1
   double mass = 1.0;                 // all grains have the same mass m

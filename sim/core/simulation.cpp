@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -19,13 +20,26 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, SimulationParams
   if (!build_list) return;
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.y[i]);
   list_.build(p_, box_, strain);
+  set_bound(0.0);
 }
 
 void Simulation::maybe_rebuild() {
-  if (list_.needs_rebuild(p_, strain)) list_.build(p_, box_, strain);
+  if (list_.needs_rebuild(p_, box_, strain)) {
+    rebuild();
+  } else {
+    positions_moved();
+  }
 }
 
-void Simulation::rebuild() { list_.build(p_, box_, strain); }
+void Simulation::rebuild() {
+  list_.build(p_, box_, strain);
+  set_bound(0.0);
+}
+
+double Simulation::displacement_bound() const {
+  const bool valid = bound_step_ == step && bound_builds_ == list_.builds();
+  return valid ? displacement_bound_ : std::numeric_limits<double>::infinity();
+}
 
 // One parallel region per step with two barriers (on this 2-core VM a fork and join costs
 // about two barriers, and there were three of them per step). One thread runs the same body
@@ -34,7 +48,8 @@ void Simulation::rebuild() { list_.build(p_, box_, strain); }
 // cache; the reductions add the threads' parts in thread order (deterministic for a given
 // thread count; one thread gives the bits of the serial loops).
 template <bool kTeam>
-void Simulation::step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion) {
+void Simulation::step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion,
+                           double bound_before) {
   const double dt = params_.dt;
   const std::size_t n = p_.size();
   const std::vector<std::size_t>& rows = forces_.owner_bounds();
@@ -43,20 +58,43 @@ void Simulation::step_rows(int t, double rate, const ForceRequest& req, const Ne
   if constexpr (kTeam) {
 #pragma omp barrier
   }
-  double max_disp2 = 0.0;  // every thread takes the same decision from the same parts
-  for (const DriftSums& d : drift_parts_) max_disp2 = std::max(max_disp2, d.max_disp2);
-  if (criterion.due(max_disp2, strain)) {
+  // Every thread takes the same decisions from the same parts.
+  double max_speed2 = 0.0;
+  for (const DriftSums& d : drift_parts_) max_speed2 = std::max(max_speed2, d.max_speed2);
+  // The bound on max|D| (neighbor_list.cpp) after this drift: it moved each grain by dt u plus
+  // the streaming dt rate (y + dt u_y / 2), whose part dt rate (y - y(0)) is not affine; 8 ulps
+  // of L per step cover the rounding of the positions. Only when the bound may be due is D
+  // measured from the positions (a pass over 4 arrays): most steps write no per-grain sum.
+  double bound = std::numeric_limits<double>::infinity();
+  if (bound_before < bound) {
+    const double speed = std::sqrt(max_speed2), abs_rate = std::fabs(rate);
+    bound = bound_before + dt * speed * (1.0 + 0.5 * dt * abs_rate) + dt * abs_rate * bound_before +
+            8.0 * std::numeric_limits<double>::epsilon() * (box_.length + 1.0);
+  }
+  if (criterion.due(bound * bound, strain)) {
+    exact_parts_[ut] = list_.max_displacement2(p_, box_, strain, rows[ut], rows[ut + 1]);
     if constexpr (kTeam) {
+#pragma omp barrier
+    }
+    double exact2 = 0.0;
+    for (double e : exact_parts_) exact2 = std::max(exact2, e);
+    if (t == 0) ++displacement_measurements_;
+    bound = std::sqrt(exact2);
+    if (criterion.due(exact2, strain)) {
+      bound = 0.0;
+      if constexpr (kTeam) {
 #pragma omp single
-      {
-        list_.build(p_, box_, strain);  // sorts the particles: new rows for the rest of the step
-        forces_.plan(list_, n, params_.threads);
+        {
+          list_.build(p_, box_, strain);  // sorts the particles: new rows for the rest of the step
+          forces_.plan(list_, n, params_.threads);
+        }
+      } else {
+        list_.build(p_, box_, strain);
+        forces_.plan(list_, n, 1);
       }
-    } else {
-      list_.build(p_, box_, strain);
-      forces_.plan(list_, n, 1);
     }
   }
+  if (t == 0) next_bound_ = bound;
   forces_.compute_rows(t, p_, list_, box_, params_.contact, req);
   if constexpr (kTeam) {
 #pragma omp barrier
@@ -68,6 +106,7 @@ void Simulation::step_rows(int t, double rate, const ForceRequest& req, const Ne
 void Simulation::sllod_step(double rate, bool observe) {
   const double dt = params_.dt;
   const int threads = std::max(1, params_.threads);
+  const double bound_before = displacement_bound();  // read before the step moves on
   forces_.plan(list_, p_.size(), threads);  // the rows of the last step's second kick
   box_.shear_by(rate * dt);                 // the drift does not read the offset; the wrap needs the new one
   strain += rate * dt;
@@ -75,15 +114,17 @@ void Simulation::sllod_step(double rate, bool observe) {
   ++step;
   shear_rate = rate;
   drift_parts_.assign(static_cast<std::size_t>(threads), {});
+  exact_parts_.assign(static_cast<std::size_t>(threads), 0.0);
   const ForceRequest req{rate, dt, true, observe, track_energy};
   // The threads decide on a rebuild from this copy: the one that rebuilds overwrites the list's.
   const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(p_.size());
   if (threads == 1) {
-    step_rows<false>(0, rate, req, criterion);
+    step_rows<false>(0, rate, req, criterion, bound_before);
   } else {
 #pragma omp parallel num_threads(threads)
-    step_rows<true>(omp_get_thread_num(), rate, req, criterion);
+    step_rows<true>(omp_get_thread_num(), rate, req, criterion, bound_before);
   }
+  set_bound(next_bound_);
   sums_ = forces_.finish(req, p_.size());
   if (track_energy) {
     double sum_uxuy = 0.0;
@@ -105,6 +146,7 @@ void Simulation::affine_strain(double d_gamma) {
   box_.shear_by(d_gamma);
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.y[i]);
   strain += d_gamma;
+  positions_moved();
 }
 
 void Simulation::check_stability() const {

@@ -63,11 +63,28 @@ class Simulation {
   // Checks the state for NaN or overlaps beyond a diameter; throws naming step and particle.
   void check_stability() const;
 
- private:
+  // Rebuilds the list if the skin criterion, measured from the positions, asks for it. Code
+  // that moves particles other than through sllod_step calls this or positions_moved().
   void maybe_rebuild();
+  // Drops the bound on the displacement since the last build that sllod_step carries from step
+  // to step: its next step measures the displacement from the positions.
+  void positions_moved() { bound_step_ = -1; }
+  // That bound (an upper bound of max|D| of NeighborList::max_displacement2), or infinity
+  // where it is not valid for the next sllod_step.
+  double displacement_bound() const;
+  // How many sllod_steps measured the displacement from the positions (for the benchmark).
+  std::int64_t displacement_measurements() const { return displacement_measurements_; }
+
+ private:
+  void set_bound(double bound) {
+    displacement_bound_ = bound;
+    bound_step_ = step;
+    bound_builds_ = list_.builds();
+  }
   // The rows of thread t in one SLLOD step (kTeam: inside sllod_step's parallel region).
   template <bool kTeam>
-  void step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion);
+  void step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion,
+                 double bound_before);
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;
@@ -75,6 +92,12 @@ class Simulation {
   PairForces forces_;
   ContactSums sums_;
   std::vector<DriftSums> drift_parts_;  // per-thread sums of the kick-drift
+  std::vector<double> exact_parts_;     // per-thread max|D|^2, on the steps that measure it
+  // Upper bound of max|D| since the last build, valid for the sllod_step that starts at step
+  // bound_step_ with the list of build bound_builds_; next_bound_ is thread 0's new one.
+  double displacement_bound_ = 0.0, next_bound_ = 0.0;
+  std::int64_t bound_step_ = -1, bound_builds_ = -1;
+  std::int64_t displacement_measurements_ = 0;
 };
 
 }  // namespace granular

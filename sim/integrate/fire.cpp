@@ -68,11 +68,9 @@ FireResult fire_minimize(Simulation& sim, const FireOptions& o) {
       p.omega[i] += dt * p.torque[i] * p.inv_inertia[i];
       p.x[i] += dt * p.ux[i];
       p.y[i] += dt * p.uy[i];
-      p.disp_x[i] += dt * p.ux[i];
-      p.disp_y[i] += dt * p.uy[i];
       sim.box().wrap(p.x[i], p.y[i]);
     }
-    if (list.needs_rebuild(p, sim.strain)) sim.rebuild();
+    sim.maybe_rebuild();
     ForceRequest req{0.0, dt, o.update_history, false};
     sim.pair_forces().compute(p, list, sim.box(), sim.params().contact, req, sim.params().threads);
   }

@@ -16,7 +16,7 @@ namespace granular {
 namespace {
 
 struct KickDriftArrays {
-  double *x, *y, *ux, *uy, *om, *dxs, *dys;
+  double *x, *y, *ux, *uy, *om;
   const double *fx, *fy, *tq, *inv_i;
 };
 
@@ -25,8 +25,7 @@ struct KickDriftArrays {
 // pointers copied out of a struct.
 GRANULAR_VECTOR_CLONES
 void kick_drift_rows(std::size_t begin, std::size_t end, double* __restrict x, double* __restrict y,
-                     double* __restrict ux, double* __restrict uy, double* __restrict om, double* __restrict dxs,
-                     double* __restrict dys, const KickDriftArrays& a, double dt, double shear_rate, double inv_m,
+                     double* __restrict ux, double* __restrict uy, double* __restrict om, const KickDriftArrays& a, double dt, double shear_rate, double inv_m,
                      double length, double offset) {
   const double* __restrict fx = a.fx;
   const double* __restrict fy = a.fy;
@@ -43,8 +42,6 @@ void kick_drift_rows(std::size_t begin, std::size_t end, double* __restrict x, d
     const double dxp = dt * uxi, dyp = dt * uyi;
     const double xi = x[i] + (dxp + dt * shear_rate * (y[i] + 0.5 * dyp));
     const double yi = y[i] + dyp;
-    dxs[i] += dxp;
-    dys[i] += dyp;
     // wrap_small: through the top or bottom (x shifted by the offset), then x at most twice.
     const bool up = yi >= length, down = yi < 0.0;
     const double y1 = up ? yi - length : (down ? yi + length : yi);
@@ -73,8 +70,8 @@ void kick_second_rows(std::size_t begin, std::size_t end, double* __restrict ux,
 }
 
 KickDriftArrays arrays(Particles& p) {
-  return {p.x.data(),      p.y.data(),  p.ux.data(), p.uy.data(),     p.omega.data(),      p.disp_x.data(),
-          p.disp_y.data(), p.fx.data(), p.fy.data(), p.torque.data(), p.inv_inertia.data()};
+  return {p.x.data(),  p.y.data(),  p.ux.data(),     p.uy.data(),         p.omega.data(),
+          p.fx.data(), p.fy.data(), p.torque.data(), p.inv_inertia.data()};
 }
 
 }  // namespace
@@ -94,10 +91,10 @@ DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt
   DriftSums s;
   for (std::size_t c = begin; c < end; c += kChunk) {
     const std::size_t c_end = std::min(end, c + kChunk);
-    kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a.dxs, a.dys, a, dt, shear_rate, inv_m, b.length, b.offset);
+    kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a, dt, shear_rate, inv_m, b.length, b.offset);
     for (std::size_t i = c; i < c_end; ++i) {
       s.sum_uxuy += a.ux[i] * a.uy[i];
-      s.max_disp2 = std::max(s.max_disp2, a.dxs[i] * a.dxs[i] + a.dys[i] * a.dys[i]);
+      s.max_speed2 = std::max(s.max_speed2, a.ux[i] * a.ux[i] + a.uy[i] * a.uy[i]);
       if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
     }
   }

@@ -3,8 +3,8 @@
 //   d omega_i/dt = tau_i / I_i,
 // in peculiar velocities u = p/m. A step is kick(dt/2), drift(dt), forces, kick(dt/2);
 // forces see the half-step velocities (as in LAMMPS's granular pair styles).
-// The first kick, the drift, the wrap and the largest displacement since the last
-// neighbour build are one pass over the particles (sllod.cpp).
+// The first kick, the drift, the wrap and the largest speed (for the bound on the displacement
+// since the last neighbour build, Simulation::sllod_step) are one pass over the particles.
 #pragma once
 #include "sim/core/box.hpp"
 #include "sim/core/particles.hpp"
@@ -13,12 +13,11 @@ namespace granular {
 
 struct DriftSums {
   double sum_uxuy = 0;   // sum u_x u_y of the half-step velocities (kinetic shear stress)
-  double max_disp2 = 0;  // largest squared peculiar displacement since the last build
+  double max_speed2 = 0;  // largest squared half-step peculiar speed |u|^2 (the drift's dt u)
 };
 
 // First half kick, then the drift with the streaming velocity at the mid-point height, for
-// the rows [begin, end); accumulates the peculiar displacement for the neighbour-list
-// criterion and wraps. It takes the box after its shear_by(shear_rate dt). A pass over all
+// the rows [begin, end), and wraps. It takes the box after its shear_by(shear_rate dt). A pass over all
 // rows is this over [0, N); Simulation::sllod_step gives each thread of its team its rows
 // and adds the partial sums in thread order (deterministic for a given thread count).
 DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,

@@ -481,9 +481,11 @@ Checkpoint Reader::checkpoint() const {
   Location c = root_.group("checkpoint");
   Checkpoint out;
   // The simulator's restart state; another version's may mean something else.
-  if (c.attr_is_string("format") && c.attr_string("format") != "granular-checkpoint-1")
-    throw Error(path_, "/checkpoint@format", "\"" + c.attr_string("format") +
-                                                 "\" is written by another version (this one reads granular-checkpoint-1)");
+  if (c.attr_is_string("format") && c.attr_string("format") != kCheckpointFormat &&
+      c.attr_string("format") != kCheckpointFormat1)
+    throw Error(path_, "/checkpoint@format",
+                "\"" + c.attr_string("format") + "\" is written by another version (this one reads " +
+                    kCheckpointFormat + " and " + kCheckpointFormat1 + ")");
   for (const auto& name : c.children()) {
     hid_t d = H5Dopen2(c.id(), name.c_str(), H5P_DEFAULT);
     h5::Handle dh(d, H5Dclose);

@@ -33,6 +33,11 @@ struct Frame {
   std::size_t size() const { return angular_velocity.size(); }
 };
 
+// The checkpoint formats this version reads (its `format` text): 2 is written; 1, read too, held
+// summed displacements where 2 holds the positions at the last neighbour build.
+inline constexpr const char* kCheckpointFormat = "granular-checkpoint-2";
+inline constexpr const char* kCheckpointFormat1 = "granular-checkpoint-1";
+
 // Everything needed to continue a run exactly; the simulator decides the names.
 struct Checkpoint {
   std::map<std::string, std::vector<double>> real;

@@ -6,22 +6,38 @@
 
 namespace granular {
 
-// Skin criterion under shear. Between builds the separation of a pair changes by
-//   r_ij(t) - r_ij(0) = D_i - D_j + e_x * integral(shear_rate * dy_ij dt),
-// with D the peculiar (non-affine) displacement. A pair outside the list had
-// |r_ij| > sigma_ij + skin; it can only reach contact through |dy_ij| <= sigma_max + 2 skin
-// while the affine part moves it by at most |delta strain| (sigma_max + 2 skin). So the list
-// stays valid while 2 max|D| + |delta strain| (sigma_max + 2 skin) < skin.
-bool NeighborList::needs_rebuild(const Particles& p, double strain) const {
+// Skin criterion under shear. Let D_i = r_i - r_i(0) - (strain - strain(0)) y_i(0) e_x be the
+// non-affine displacement since the build (Lees-Edwards minimum image; r_i(0) = build_x/y).
+// Then r_ij(t) - r_ij(0) = D_i - D_j + e_x (strain - strain(0)) dy_ij(0), and the box images
+// shift the same way. A pair outside the list had |r_ij(0)| > sigma_ij + skin; it can only
+// reach contact with |dy_ij(t)| < sigma_max, so |dy_ij(0)| < sigma_max + 2 max|D|, and the
+// affine part moves it by at most |delta strain| (sigma_max + 2 skin). So the list stays valid
+// while 2 max|D| + |delta strain| (sigma_max + 2 skin) < skin. D is taken from the positions,
+// so no per-grain sum has to be carried through every step (sllod_step bounds it instead).
+double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox& box, double strain,
+                                       std::size_t begin, std::size_t end) const {
+  const double L = box.length, off = box.offset, inv_L = 1.0 / box.length;
+  const double d_strain = strain - strain_at_build_;
+  const double* __restrict x = p.x.data();
+  const double* __restrict y = p.y.data();
+  const double* __restrict x0 = p.build_x.data();
+  const double* __restrict y0 = p.build_y.data();
   double max2 = 0.0;
-  const std::size_t n = p.size();
-  for (std::size_t i = 0; i < n; ++i)
-    max2 = std::max(max2, p.disp_x[i] * p.disp_x[i] + p.disp_y[i] * p.disp_y[i]);
-  return needs_rebuild(n, max2, strain);
+  for (std::size_t i = begin; i < end; ++i) {
+    double dy = y[i] - y0[i];
+    const double sy = LeesEdwardsBox::round_to_int(dy * inv_L);
+    dy -= sy * L;
+    double dx = x[i] - x0[i] - sy * off - d_strain * y0[i];  // affine part out before the wrap
+    dx -= L * LeesEdwardsBox::round_to_int(dx * inv_L);
+    const double d2 = dx * dx + dy * dy;
+    max2 = d2 > max2 ? d2 : max2;
+  }
+  return max2;
 }
 
-bool NeighborList::needs_rebuild(std::size_t n, double max_disp2, double strain) const {
-  return rebuild_criterion(n).due(max_disp2, strain);
+bool NeighborList::needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double strain) const {
+  const RebuildCriterion c = rebuild_criterion(p.size());
+  return !c.built || c.due(max_displacement2(p, box, strain, 0, p.size()), strain);
 }
 
 bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const {
@@ -264,8 +280,8 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
   }
   old_partner_id_.clear();
   old_ut_.clear();
-  std::fill(p.disp_x.begin(), p.disp_x.end(), 0.0);
-  std::fill(p.disp_y.begin(), p.disp_y.end(), 0.0);
+  p.build_x = p.x;  // assign keeps the capacity: no allocation in steady state
+  p.build_y = p.y;
   strain_at_build_ = strain;
   ++builds_;
   index_owners();

@@ -22,9 +22,11 @@ class NeighborList {
   // Sorts the particles by cell, rebuilds the list and carries the contact history over.
   void build(Particles& p, const LeesEdwardsBox& box, double strain);
   // Verlet criterion extended to shear (see .cpp): true when a pair may have entered contact.
-  bool needs_rebuild(const Particles& p, double strain) const;
-  // The same, given the largest squared peculiar displacement (computed by the drift).
-  bool needs_rebuild(std::size_t n, double max_disp2, double strain) const;
+  bool needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double strain) const;
+  // The largest squared non-affine displacement since the last build over rows [begin, end),
+  // from the positions (the D of the criterion; the box after its shear to `strain`).
+  double max_displacement2(const Particles& p, const LeesEdwardsBox& box, double strain, std::size_t begin,
+                           std::size_t end) const;
   // What that criterion reads, copied: the threads of a parallel step decide from the copy,
   // since the thread that then rebuilds overwrites the list's own.
   struct RebuildCriterion {

@@ -106,7 +106,7 @@ h5md::Checkpoint make_checkpoint(const Simulation& sim, const std::map<std::stri
   h5md::Checkpoint c;
   c.real = {{"x", p.x},         {"y", p.y},           {"ux", p.ux},         {"uy", p.uy},
             {"omega", p.omega}, {"fx", p.fx},         {"fy", p.fy},         {"torque", p.torque},
-            {"radius", p.radius}, {"inv_inertia", p.inv_inertia}, {"disp_x", p.disp_x}, {"disp_y", p.disp_y}};
+            {"radius", p.radius}, {"inv_inertia", p.inv_inertia}, {"build_x", p.build_x}, {"build_y", p.build_y}};
   c.integer["id"].assign(p.id.begin(), p.id.end());
   c.integer["species"].assign(p.species.begin(), p.species.end());
   const auto saved = sim.neighbors().save();
@@ -125,7 +125,9 @@ h5md::Checkpoint make_checkpoint(const Simulation& sim, const std::map<std::stri
               {"shear_work", sim.shear_work},
               {"dissipated_energy", sim.dissipated_energy}};
   for (const auto& [k, v] : protocol_state) c.scalar["protocol_" + k] = v;
-  c.text["format"] = "granular-checkpoint-1";
+  // Format 2: the positions at the last list build (build_x, build_y) replace format 1's
+  // summed displacements (disp_x, disp_y).
+  c.text["format"] = h5md::kCheckpointFormat;
   return c;
 }
 
@@ -147,8 +149,9 @@ Simulation restore_checkpoint(const h5md::Checkpoint& c, const RunConfig& config
     return it->second;
   };
   auto fmt_it = c.text.find("format");
-  if (fmt_it == c.text.end() || fmt_it->second != "granular-checkpoint-1")
+  if (fmt_it == c.text.end() || (fmt_it->second != h5md::kCheckpointFormat && fmt_it->second != h5md::kCheckpointFormat1))
     throw std::runtime_error("checkpoint: unknown format (written by another version?)");
+  const bool format1 = fmt_it->second == h5md::kCheckpointFormat1;
   const auto& ids = need_int("id");
   const std::size_t n = ids.size();
   if (static_cast<std::int64_t>(n) != config.system.N)
@@ -159,7 +162,8 @@ Simulation restore_checkpoint(const h5md::Checkpoint& c, const RunConfig& config
   std::pair<const char*, std::vector<double>*> arrays[] = {
       {"x", &p.x},           {"y", &p.y},           {"ux", &p.ux},         {"uy", &p.uy},
       {"omega", &p.omega},   {"fx", &p.fx},         {"fy", &p.fy},         {"torque", &p.torque},
-      {"radius", &p.radius}, {"inv_inertia", &p.inv_inertia}, {"disp_x", &p.disp_x}, {"disp_y", &p.disp_y}};
+      {"radius", &p.radius}, {"inv_inertia", &p.inv_inertia},
+      {format1 ? "disp_x" : "build_x", &p.build_x}, {format1 ? "disp_y" : "build_y", &p.build_y}};
   for (auto& [name, dst] : arrays) {
     const auto& v = need_real(name);
     if (v.size() != n) throw std::runtime_error(std::string("checkpoint: dataset ") + name + " has the wrong length");
@@ -186,6 +190,9 @@ Simulation restore_checkpoint(const h5md::Checkpoint& c, const RunConfig& config
     if (j < 0 || j >= static_cast<std::int64_t>(n)) throw std::runtime_error("checkpoint: bad neighbour index");
   Simulation sim(std::move(p), box, simulation_params(config, 1), false);
   sim.neighbors().restore(saved);
+  // A format-1 checkpoint does not say where the list was built: build it here (the history
+  // is carried over), so the list is valid; the run goes on as exactly as that allows.
+  if (format1) sim.rebuild();
   sim.step = static_cast<std::int64_t>(need_scalar("step"));
   sim.time = need_scalar("time");
   sim.strain = need_scalar("strain");

@@ -48,11 +48,9 @@ ContactSums fire_step(Simulation& sim, RelaxState& s) {
     const double dx = dt * p.ux[i], dy = dt * p.uy[i];
     p.x[i] += dx;
     p.y[i] += dy;
-    p.disp_x[i] += dx;
-    p.disp_y[i] += dy;
     sim.box().wrap(p.x[i], p.y[i]);
   }
-  if (sim.neighbors().needs_rebuild(p, sim.strain)) sim.rebuild();
+  sim.maybe_rebuild();
   // The tangential springs keep integrating over the FIRE step (friction acts while relaxing).
   ForceRequest req{0.0, dt, true, true};
   const ContactSums sums =

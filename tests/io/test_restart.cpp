@@ -123,3 +123,48 @@ TEST(Restart, ChangedConfigIsRefused) {
     EXPECT_NE(std::string(e.what()).find("different config"), std::string::npos) << e.what();
   }
 }
+
+TEST(Restart, Format1CheckpointResumesWithAValidList) {
+  // A checkpoint of format 1 (summed displacements disp_x/disp_y, not the positions of the
+  // last build) does not say where its list was built: the resume builds the list again, and
+  // no contact may then be missing from it.
+  const std::string path = ::testing::TempDir() + "/format1.h5";
+  run_killed(path, 1, 650);  // last commit at step 600
+  std::int64_t builds_saved = 0;
+  {
+    h5::Location f = h5::open_file(path, h5::Mode::read_write);
+    h5::Location c = f.group("checkpoint");
+    const std::size_t n = c.read_double("build_x").size();
+    for (const char* name : {"build_x", "build_y"}) ASSERT_GE(H5Ldelete(c.id(), name, H5P_DEFAULT), 0);
+    c.write("disp_x", std::vector<double>(n, 0.0), {n});
+    c.write("disp_y", std::vector<double>(n, 0.0), {n});
+    H5Adelete(c.id(), "format");
+    c.attr("format", std::string(h5md::kCheckpointFormat1));
+    builds_saved = std::int64_t(c.attr_double("list_builds"));
+  }
+  RunDriver d(small_config(), opts(path, 1));
+  ASSERT_TRUE(d.prepare());
+  ASSERT_TRUE(d.resumed());
+  EXPECT_EQ(d.sim().step, 600);
+  EXPECT_GT(d.sim().neighbors().builds(), builds_saved);
+  auto all_contacts_listed = [](const Simulation& sim) {
+    const Particles& p = sim.particles();
+    const auto& start = sim.neighbors().start();
+    const auto& partner = sim.neighbors().partner();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+        sim.box().minimum_image(dx, dy);
+        const double sigma = p.radius[i] + p.radius[j];
+        if (dx * dx + dy * dy >= sigma * sigma) continue;
+        bool listed = false;
+        for (auto k = start[i]; k < start[i + 1]; ++k) listed |= std::size_t(partner[std::size_t(k)]) == j;
+        if (!listed) return false;
+      }
+    return true;
+  };
+  EXPECT_TRUE(all_contacts_listed(d.sim()));
+  ASSERT_EQ(run_protocol(d), 0);
+  EXPECT_EQ(d.sim().step, 1000);
+  EXPECT_TRUE(all_contacts_listed(d.sim()));
+}

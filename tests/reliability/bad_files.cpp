@@ -258,7 +258,7 @@ std::vector<BadFile> make_bad_files(const std::string& good, const std::string& 
   attr_edit("/h5md@version", "H5MD 2.0", [](const h5::Location& f) { f.group("h5md").attr("version", std::vector<int>{2, 0}); });
   out.back().kind = "version";
   attr_edit("/checkpoint@format", "checkpoint of a future version", [](const h5::Location& f) {
-    f.group("checkpoint").attr("format", std::string("granular-checkpoint-2"));
+    f.group("checkpoint").attr("format", std::string("granular-checkpoint-99"));
   });
   out.back().kind = "version";
   return out;

@@ -171,6 +171,74 @@ TEST(NeighborListUnderShear, SkinCriterionKeepsEveryContactListed) {
   }
 }
 
+TEST(NeighborListUnderShear, DisplacementFromPositionsSeesThroughEveryBoundary) {
+  // D = r - r(build) - (strain - strain(build)) y(build) e_x must come out exactly whatever
+  // boundary the grain crossed: place each grain at build position + affine part + a known D,
+  // wrap it the Lees-Edwards way at the new offset, and read D back.
+  LeesEdwardsBox box;
+  Particles p = random_moving_state(300, 0.8, 5, 0.0, box);
+  box.shear_by(0.3);
+  SimulationParams sp;
+  Simulation sim(p, box, sp);
+  const double L = sim.box().length, strain0 = sim.strain, d_strain = 0.07;
+  Particles& q = sim.particles();
+  const std::size_t n = q.size();
+  // Grains at the edges: through the top, the bottom and both sides.
+  q.y[0] = L - 1e-3, q.y[1] = 1e-3, q.x[2] = L - 1e-3, q.x[3] = 1e-3, q.y[3] = L - 2e-3;
+  q.build_x = q.x;
+  q.build_y = q.y;
+  sim.box().shear_by(d_strain);
+  sim.strain = strain0 + d_strain;
+  SplitMix64 rng{3};
+  std::vector<double> dx(n), dy(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    dx[i] = 0.08 * (2 * rng.uniform() - 1);
+    dy[i] = 0.08 * (2 * rng.uniform() - 1);
+  }
+  dy[0] = 0.05, dy[1] = -0.05, dx[2] = 0.05, dx[3] = -0.05, dy[3] = 0.04;
+  for (std::size_t i = 0; i < n; ++i) {
+    q.x[i] = q.build_x[i] + d_strain * q.build_y[i] + dx[i];
+    q.y[i] = q.build_y[i] + dy[i];
+    sim.box().wrap(q.x[i], q.y[i]);
+  }
+  ASSERT_LT(q.y[0], 0.1);  // crossed the top
+  ASSERT_GT(q.y[1], L - 0.1);
+  for (std::size_t i = 0; i < n; ++i)
+    ASSERT_NEAR(sim.neighbors().max_displacement2(q, sim.box(), sim.strain, i, i + 1), dx[i] * dx[i] + dy[i] * dy[i],
+                1e-12)
+        << "grain " << i;
+}
+
+TEST(NeighborListUnderShear, DisplacementBoundHoldsAtEveryStep) {
+  // sllod_step measures D only when its running bound says a rebuild may be due: the bound
+  // must never fall below the D measured from the positions, at any thread count and rate.
+  for (int threads : {1, 2}) {
+    for (double rate : {0.0, 0.05}) {
+      SCOPED_TRACE(std::to_string(threads) + " threads, rate " + std::to_string(rate));
+      LeesEdwardsBox box;
+      Particles p = random_moving_state(600, 0.84, 17, 0.3, box);
+      SimulationParams sp;
+      sp.contact.mu = 0.5;
+      sp.threads = threads;
+      Simulation sim(p, box, sp);
+      int measured_free = 0;
+      for (int s = 0; s < 600; ++s) {
+        sim.sllod_step(rate, false);
+        const Particles& q = sim.particles();
+        const double exact = std::sqrt(sim.neighbors().max_displacement2(q, sim.box(), sim.strain, 0, q.size()));
+        const double bound = sim.displacement_bound();
+        ASSERT_TRUE(std::isfinite(bound)) << "step " << s;
+        ASSERT_GE(bound, exact) << "step " << s;
+        if (bound < 0.5 * sim.neighbors().skin()) ++measured_free;
+      }
+      EXPECT_GT(sim.neighbors().builds(), 2);
+      EXPECT_GT(measured_free, 300);  // the bound leaves most steps without a measurement
+      sim.affine_strain(0.001);       // moved outside sllod_step: no bound until measured again
+      EXPECT_TRUE(std::isinf(sim.displacement_bound()));
+    }
+  }
+}
+
 TEST(ContactHistory, SurvivesAForcedRebuild) {
   LeesEdwardsBox box;
   Particles p = random_particles(600, 0.85, 8, 0.125, box);

@@ -107,8 +107,6 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
     p0.fx[i] = 2 * rng.uniform() - 1;
     p0.fy[i] = 2 * rng.uniform() - 1;
     p0.torque[i] = 2 * rng.uniform() - 1;
-    p0.disp_x[i] = 0.01 * (2 * rng.uniform() - 1);
-    p0.disp_y[i] = 0.01 * (2 * rng.uniform() - 1);
   }
   // Some grains right at the edges, so that the wrap through every side is exercised.
   p0.y[0] = box0.length - 1e-3, p0.uy[0] = 0.5;
@@ -128,9 +126,7 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
     sum_uxuy += ref.ux[i] * ref.uy[i];
     ref.x[i] += dt * (ref.ux[i] + rate * (ref.y[i] + 0.5 * dt * ref.uy[i]));
     ref.y[i] += dt * ref.uy[i];
-    ref.disp_x[i] += dt * ref.ux[i];
-    ref.disp_y[i] += dt * ref.uy[i];
-    max2 = std::max(max2, ref.disp_x[i] * ref.disp_x[i] + ref.disp_y[i] * ref.disp_y[i]);
+    max2 = std::max(max2, ref.ux[i] * ref.ux[i] + ref.uy[i] * ref.uy[i]);
     expected_box.wrap(ref.x[i], ref.y[i]);
   }
   Particles one;
@@ -146,7 +142,7 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
       const DriftSums q = sllod_kick_drift_rows(p, box, dt, rate, n * static_cast<std::size_t>(t) / threads,
                                                 n * static_cast<std::size_t>(t + 1) / threads);
       s.sum_uxuy += q.sum_uxuy;
-      s.max_disp2 = std::max(s.max_disp2, q.max_disp2);
+      s.max_speed2 = std::max(s.max_speed2, q.max_speed2);
     }
     EXPECT_EQ(box.offset, expected_box.offset);
     for (std::size_t i = 0; i < p.size(); ++i) {
@@ -158,13 +154,13 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
       EXPECT_TRUE(p.x[i] >= 0 && p.x[i] < box.length && p.y[i] >= 0 && p.y[i] < box.length) << i;
     }
     EXPECT_NEAR(s.sum_uxuy, sum_uxuy, 1e-12 * std::fabs(sum_uxuy) + 1e-15);
-    EXPECT_NEAR(s.max_disp2, max2, 1e-15);
+    EXPECT_NEAR(s.max_speed2, max2, 1e-15);
     if (threads == 1) {
       one = p;
     } else {  // per-grain updates: the split cannot change a bit
       EXPECT_EQ(p.x, one.x);
       EXPECT_EQ(p.ux, one.ux);
-      EXPECT_EQ(p.disp_y, one.disp_y);
+      EXPECT_EQ(p.y, one.y);
     }
   }
 }
