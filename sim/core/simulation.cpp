@@ -42,7 +42,8 @@ double Simulation::displacement_bound() const {
 }
 
 // One parallel region per step with two barriers (on this 2-core VM a fork and join costs
-// about two barriers, and there were three of them per step). One thread runs the same body
+// about two barriers, and there were three of them per step), and a third on the few steps
+// that measure the displacement since the last build. One thread runs the same body
 // without a region (even an if(false) region costs microseconds, which shows at N = 256).
 // Every pass uses the force loop's owner rows, so each thread's particles stay in its core's
 // cache; the reductions add the threads' parts in thread order (deterministic for a given
