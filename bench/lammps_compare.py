@@ -13,7 +13,9 @@ Usage: bench/lammps_compare.py [--granular build/granular] [--n 8000] [--phi 0.8
        bench/lammps_compare.py --output-cost [--n 8000 --steps 4000 ...]
        bench/lammps_compare.py --memory [--n 128000]
 
-With threads 1 and 2, two one-thread runs are also timed side by side (one per core): their
+One-thread runs of both codes are pinned to one core (--cpu, default 0): the two vCPUs of
+this project's VM run at different speeds. With threads 1 and 2, two one-thread runs are also
+timed side by side (pinned one per core): their
 summed speed over one run alone, in the same repeat, is the ceiling of a two-thread speed-up
 on this machine (a shared host can give two busy cores much less than twice one). Speed-ups
 are medians of the per-repeat ratios.
@@ -47,15 +49,28 @@ def run_speed(out):
         return float(f["summary"].attrs["particle_steps_per_second"])
 
 
+# The core that one-thread runs of both codes are pinned to (--cpu; None: not pinned). The two
+# vCPUs of this project's VM are not equal: pinned, the same run went 27% slower on vCPU 1 than
+# on vCPU 0, for granular and LAMMPS alike (2026-12-17), so unpinned runs compared whichever
+# core the scheduler chose for each code.
+PIN_CPU = None
+
+
+def pinned(cmd, cpu):
+    return cmd if cpu is None else ["taskset", "-c", str(cpu)] + cmd
+
+
 def granular_run(binary, work, args, extra, threads, out, config="bench.toml"):
-    subprocess.run(run_cmd(binary, work, extra, threads, out, config), check=True, stdout=subprocess.DEVNULL)
+    cmd = run_cmd(binary, work, extra, threads, out, config)
+    subprocess.run(pinned(cmd, PIN_CPU) if threads == 1 else cmd, check=True, stdout=subprocess.DEVNULL)
     return run_speed(out)
 
 
 def granular_side_by_side(binary, work, args, extra, outs):
     """Two one-thread runs at the same time (one per core): their summed speed is what two
     independent streams of work get from this machine now, the ceiling of a two-thread run."""
-    procs = [subprocess.Popen(run_cmd(binary, work, extra, 1, out), stdout=subprocess.DEVNULL) for out in outs]
+    procs = [subprocess.Popen(pinned(run_cmd(binary, work, extra, 1, out), None if PIN_CPU is None else k),
+                              stdout=subprocess.DEVNULL) for k, out in enumerate(outs)]
     for p in procs:
         if p.wait() != 0:
             sys.exit("granular run failed in the side-by-side measurement")
@@ -99,6 +114,8 @@ run {steps}
     cmd = ["lmp", "-in", script, "-log", "none"]
     if ranks > 1:
         cmd = ["mpirun", "--allow-run-as-root", "--oversubscribe", "-np", str(ranks)] + cmd
+    else:
+        cmd = pinned(cmd, PIN_CPU)
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=work).stdout
     m = re.search(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", out)
     if not m:
@@ -197,8 +214,12 @@ def main():
     ap.add_argument("--particle-steps", type=float, default=2.4e7, help="work per run in --scaling mode")
     ap.add_argument("--output-cost", action="store_true", help="default output intervals against output off")
     ap.add_argument("--memory", action="store_true", help="bytes per particle at --n")
+    ap.add_argument("--cpu", type=int, default=0,
+                    help="core for the one-thread runs of both codes (taskset; -1: not pinned)")
     ap.add_argument("--json")
     args = ap.parse_args()
+    global PIN_CPU
+    PIN_CPU = None if args.cpu < 0 else args.cpu
     work = tempfile.mkdtemp(prefix="granular-bench-")
     if args.scaling:
         result = {"scaling": scaling(args, work)}
