@@ -16,7 +16,6 @@ namespace granular {
 // so no per-grain sum has to be carried through every step (sllod_step bounds it instead).
 double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox& box, double strain,
                                        std::size_t begin, std::size_t end) const {
-  const double L = box.length, off = box.offset, inv_L = 1.0 / box.length;
   const double d_strain = strain - strain_at_build_;
   const double* __restrict x = p.x.data();
   const double* __restrict y = p.y.data();
@@ -24,11 +23,8 @@ double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox&
   const double* __restrict y0 = p.build_y.data();
   double max2 = 0.0;
   for (std::size_t i = begin; i < end; ++i) {
-    double dy = y[i] - y0[i];
-    const double sy = LeesEdwardsBox::round_to_int(dy * inv_L);
-    dy -= sy * L;
-    double dx = x[i] - x0[i] - sy * off - d_strain * y0[i];  // affine part out before the wrap
-    dx -= L * LeesEdwardsBox::round_to_int(dx * inv_L);
+    double dx = x[i] - x0[i] - d_strain * y0[i], dy = y[i] - y0[i];  // affine part out before the wrap
+    box.minimum_image(dx, dy);
     const double d2 = dx * dx + dy * dy;
     max2 = d2 > max2 ? d2 : max2;
   }

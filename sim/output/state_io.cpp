@@ -190,7 +190,8 @@ Simulation restore_checkpoint(const h5md::Checkpoint& c, const RunConfig& config
     if (j < 0 || j >= static_cast<std::int64_t>(n)) throw std::runtime_error("checkpoint: bad neighbour index");
   Simulation sim(std::move(p), box, simulation_params(config, 1), false);
   sim.neighbors().restore(saved);
-  // A format-1 checkpoint does not say where the list was built: build it here (the history
+  // A format-1 checkpoint does not say where the list was built (its disp_x/disp_y, read into
+  // build_x/build_y above, are overwritten here): build it again (the history
   // is carried over), so the list is valid; the run goes on as exactly as that allows.
   if (format1) sim.rebuild();
   sim.step = static_cast<std::int64_t>(need_scalar("step"));
