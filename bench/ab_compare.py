@@ -2,7 +2,7 @@
 """Paired A/B speed comparison of two granular builds on a noisy shared host.
 
 Usage: bench/ab_compare.py BUILD_A/granular BUILD_B/granular [--n 8000 32000] [--phi 0.82]
-          [--mu 1] [--rate 1e-4] [--rounds 3] [--particle-steps 1.2e7]
+          [--mu 1] [--rate 1e-4] [--rounds 3] [--particle-steps 1.2e7] [--threads 1]
 
 Each round runs the simulator loop of A (BUILD_A/granular_bench) on core 0 and that of B on
 core 1 at the same time, then swaps the cores; the round's ratio B/A is the geometric mean of
@@ -11,6 +11,10 @@ project's 2-core VM that makes a 2% difference visible, which medians of runs ta
 after the other are not (the host drifts by 30% within minutes). The two runs share the
 memory bandwidth, so the ratio is that of two busy cores. Prints the median ratio over the
 rounds (> 1: B is faster) and each round's ratio.
+
+With --threads 2 each run needs both cores, so the runs are taken one after the other in the
+order A B B A, and the round's ratio is the geometric mean of the two pairs: a drift of the
+host that is linear over the round cancels; anything faster does not, so take more rounds.
 """
 import argparse
 import json
@@ -26,6 +30,12 @@ import lammps_compare as lc
 def start(bench, cpu, work, init, steps):
     cmd = ["taskset", "-c", str(cpu)] + lc.bench_cmd(bench, work, init, steps)
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
+
+
+def run_team(bench, work, init, steps, threads):
+    out = subprocess.run(lc.bench_cmd(bench, work, init, steps, threads), check=True, capture_output=True,
+                         text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])["particle_steps_per_second"]
 
 
 def speed(proc):
@@ -46,6 +56,7 @@ def main():
     ap.add_argument("--skin", type=float, default=0.2)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--particle-steps", type=float, default=1.2e7, help="work per run")
+    ap.add_argument("--threads", type=int, default=1, help="threads of each run (> 1: runs one after the other)")
     args = ap.parse_args()
     args.granular = args.a  # the initial states come from build A
     bench_a, bench_b = (os.path.join(os.path.dirname(os.path.abspath(x)), "granular_bench") for x in (args.a, args.b))
@@ -55,6 +66,15 @@ def main():
         steps = max(100, int(round(args.particle_steps / n)))
         ratios, sa, sb = [], [], []
         for _ in range(args.rounds):
+            if args.threads > 1:
+                a0 = run_team(bench_a, work, init, steps, args.threads)
+                b0 = run_team(bench_b, work, init, steps, args.threads)
+                b1 = run_team(bench_b, work, init, steps, args.threads)
+                a1 = run_team(bench_a, work, init, steps, args.threads)
+                ratios.append(math.sqrt((b0 / a0) * (b1 / a1)))
+                sa += [a0, a1]
+                sb += [b0, b1]
+                continue
             pa, pb = start(bench_a, 0, work, init, steps), start(bench_b, 1, work, init, steps)
             a0, b1 = speed(pa), speed(pb)
             pb, pa = start(bench_b, 0, work, init, steps), start(bench_a, 1, work, init, steps)
@@ -65,7 +85,8 @@ def main():
         print(f"N={n} rate={args.rate}: B/A = {statistics.median(ratios):.3f} (rounds: "
               + " ".join(f"{x:.3f}" for x in ratios)
               + f"); A {statistics.median(sa):.3e}, B {statistics.median(sb):.3e} particle-steps/s "
-              f"(two busy cores)", flush=True)
+              + ("(two busy cores)" if args.threads == 1 else f"({args.threads} threads, one run at a time)"),
+              flush=True)
 
 
 if __name__ == "__main__":
