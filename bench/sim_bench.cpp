@@ -36,8 +36,6 @@ int main(int argc, char** argv) {
   std::vector<double> speeds;
   std::size_t state_bytes = 0, list_bytes = 0, scratch_bytes = 0, pairs = 0;
   std::int64_t builds = 0, measurements = 0;
-  std::vector<double> shares;
-  std::size_t held = 0;
   for (int r = 0; r < std::max(1, repeats); ++r) {
     granular::Simulation sim = initial;
     sim.params().threads = threads;
@@ -57,8 +55,6 @@ int main(int argc, char** argv) {
     pairs = sim.neighbors().pair_count();
     builds = sim.neighbors().builds() - builds0;
     measurements = sim.displacement_measurements() - measurements0;
-    shares = sim.pair_share();
-    held = sim.pair_forces().held_forces();
   }
   std::vector<double> sorted = speeds;
   std::sort(sorted.begin(), sorted.end());
@@ -67,14 +63,9 @@ int main(int argc, char** argv) {
               n, steps, threads, sorted[sorted.size() / 2]);
   for (std::size_t k = 0; k < speeds.size(); ++k) std::printf("%s%.6e", k ? ", " : "", speeds[k]);
   std::printf("], \"bytes_per_particle\": {\"state\": %.1f, \"neighbour_and_history\": %.1f, \"force_scratch\": %.1f, "
-              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld, \"displacement_measurements\": %lld, ",
+              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld, \"displacement_measurements\": %lld}\n",
               double(state_bytes) / n, double(list_bytes) / n, double(scratch_bytes) / n,
               double(state_bytes + list_bytes + scratch_bytes) / n, double(pairs) / n, static_cast<long long>(builds),
               static_cast<long long>(measurements));
-  // The split of the pairs between the threads at the end of the last repeat (it follows the
-  // measured speed of each core), and how many forces its last step held back for the merge.
-  std::printf("\"pair_share\": [");
-  for (std::size_t k = 0; k < shares.size(); ++k) std::printf("%s%.4f", k ? ", " : "", shares[k]);
-  std::printf("], \"held_forces\": %zu}\n", held);
   return 0;
 }

@@ -8,7 +8,6 @@
 #include "sim/contact/contact_law.hpp"
 #include "sim/core/box.hpp"
 #include "sim/core/particles.hpp"
-#include "sim/core/row_blocks.hpp"
 #include "sim/neighbor/neighbor_list.hpp"
 
 namespace granular {
@@ -22,11 +21,8 @@ struct ContactSums {
   std::int64_t contacts = 0;
 };
 
-// A force held back by a thread for a row that it does not add to directly: a reaction on a
-// partner owned by a later thread, or any force on a row of its own that an earlier thread
-// also reaches (for the own sum of row j, minus that sum). Added after the barrier, in the
-// serial order (PairForces::merge_rows).
-struct HeldForce {
+// The reaction on a partner owned by another thread, added by that thread after the loop.
+struct ForeignForce {
   std::int32_t j;
   double fx, fy, tq;
 };
@@ -49,11 +45,9 @@ class PairForces {
   // (Simulation::sllod_step keeps one parallel region per step): plan() outside or in a
   // single, then compute_rows(t) on every thread, a barrier, merge_rows(t), and finish()
   // after the region. Thread t owns the rows [owner_bounds()[t], owner_bounds()[t + 1]),
-  // whole row blocks (row_blocks.hpp) holding the fraction pair_share[t] of the pairs (equal
-  // fractions without it); the integrator's passes use the same rows, so a thread's particles
-  // stay in its core's cache from one pass to the next. The forces, u_t and the sums are the
-  // same bits for any thread count and any shares: those of one thread.
-  void plan(const NeighborList& list, std::size_t n, int threads, const std::vector<double>* pair_share = nullptr);
+  // balanced by pair count; the integrator's passes use the same rows, so a thread's
+  // particles stay in its core's cache from one pass to the next.
+  void plan(const NeighborList& list, std::size_t n, int threads);
   const std::vector<std::size_t>& owner_bounds() const { return bounds_; }
   void compute_rows(int t, Particles& p, NeighborList& list, const LeesEdwardsBox& box, const ContactParams& law,
                     const ForceRequest& req);
@@ -62,10 +56,10 @@ class PairForces {
   // Per-particle number of contacts (delta >= 0) and the contact pairs of the last observed call.
   const std::vector<std::int32_t>& contact_count() const { return contact_count_; }
   const std::vector<std::int32_t>& contact_pairs() const { return contact_pairs_; }
-  // Forces of the last call that were held back and added after the barrier (0 for one thread).
-  std::size_t held_forces() const {
+  // Reactions of the last threaded call that crossed to another thread's rows (0 for one thread).
+  std::size_t foreign_reactions() const {
     std::size_t c = 0;
-    for (const auto& v : thread_held_) c += v.size();
+    for (const auto& v : thread_foreign_) c += v.size();
     return c;
   }
   // Bytes held by the scratch buffers (capacity), for the memory report of the benchmark.
@@ -73,15 +67,8 @@ class PairForces {
 
  private:
   std::vector<std::size_t> bounds_;                     // owner ranges of the threads
-  std::vector<std::vector<HeldForce>> thread_held_;  // forces added after the barrier
-  // Per thread: the rows [lo, hi) of its range [begin, end) that no earlier row reaches (the
-  // longest such run), whose forces are added at once, for the list of that version.
-  struct DirectRows {
-    std::uint64_t version = 0;
-    std::size_t begin = 0, end = 0, lo = 0, hi = 0;
-  };
-  std::vector<DirectRows> direct_;
-  std::vector<ContactSums> block_sums_;             // the sums of each row block
+  std::vector<std::vector<ForeignForce>> thread_foreign_;  // reactions on other threads' rows
+  std::vector<ContactSums> thread_sums_;
   std::vector<std::vector<std::int32_t>> thread_pairs_;
   std::vector<std::int32_t> contact_count_, contact_pairs_;
 };

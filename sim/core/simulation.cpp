@@ -8,7 +8,6 @@
 
 #include <omp.h>
 
-#include "sim/core/thread_balance.hpp"
 #include "sim/integrate/sllod.hpp"
 
 namespace granular {
@@ -47,9 +46,8 @@ double Simulation::displacement_bound() const {
 // that measure the displacement since the last build. One thread runs the same body
 // without a region (even an if(false) region costs microseconds, which shows at N = 256).
 // Every pass uses the force loop's owner rows, so each thread's particles stay in its core's
-// cache; the sums are taken by row block (row_blocks.hpp), so every thread count and every
-// split gives the bits of one thread. Each thread times its own passes (not its waits at the
-// barriers) for the balance of the next step's split.
+// cache; the reductions add the threads' parts in thread order (deterministic for a given
+// thread count; one thread gives the bits of the serial loops).
 template <bool kTeam>
 void Simulation::step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion,
                            double bound_before) {
@@ -57,11 +55,8 @@ void Simulation::step_rows(int t, double rate, const ForceRequest& req, const Ne
   const std::size_t n = p_.size();
   const std::vector<std::size_t>& rows = forces_.owner_bounds();
   const auto ut = static_cast<std::size_t>(t);
-  [[maybe_unused]] double busy = 0.0, t0 = 0.0;
-  if constexpr (kTeam) t0 = omp_get_wtime();
-  drift_parts_[ut] = sllod_kick_drift_rows(p_, box_, dt, rate, rows[ut], rows[ut + 1], drift_blocks_.data());
+  drift_parts_[ut] = sllod_kick_drift_rows(p_, box_, dt, rate, rows[ut], rows[ut + 1]);
   if constexpr (kTeam) {
-    busy += omp_get_wtime() - t0;
 #pragma omp barrier
   }
   // Every thread takes the same decisions from the same parts.
@@ -92,7 +87,7 @@ void Simulation::step_rows(int t, double rate, const ForceRequest& req, const Ne
 #pragma omp single
         {
           list_.build(p_, box_, strain);  // sorts the particles: new rows for the rest of the step
-          forces_.plan(list_, n, params_.threads, &pair_share_);
+          forces_.plan(list_, n, params_.threads);
         }
       } else {
         list_.build(p_, box_, strain);
@@ -101,33 +96,19 @@ void Simulation::step_rows(int t, double rate, const ForceRequest& req, const Ne
     }
   }
   if (t == 0) next_bound_ = bound;
-  if constexpr (kTeam) t0 = omp_get_wtime();
   forces_.compute_rows(t, p_, list_, box_, params_.contact, req);
   if constexpr (kTeam) {
-    busy += omp_get_wtime() - t0;
 #pragma omp barrier
-    t0 = omp_get_wtime();
     forces_.merge_rows(t, p_);
   }
   sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
-  if constexpr (kTeam) busy_[ut] = busy + (omp_get_wtime() - t0);
-}
-
-void Simulation::balance_rows(int threads) {
-  const auto nt = static_cast<std::size_t>(threads);
-  if (pair_share_.size() != nt || busy_.size() != nt) {  // the first step with this team
-    pair_share_.assign(nt, 1.0 / threads);
-    return;
-  }
-  rebalance_shares(pair_share_, busy_);
 }
 
 void Simulation::sllod_step(double rate, bool observe) {
   const double dt = params_.dt;
   const int threads = std::max(1, params_.threads);
   const double bound_before = displacement_bound();  // read before the step moves on
-  if (threads > 1) balance_rows(threads);
-  forces_.plan(list_, p_.size(), threads, threads > 1 ? &pair_share_ : nullptr);
+  forces_.plan(list_, p_.size(), threads);  // the rows of the last step's second kick
   box_.shear_by(rate * dt);                 // the drift does not read the offset; the wrap needs the new one
   strain += rate * dt;
   time += dt;
@@ -135,8 +116,6 @@ void Simulation::sllod_step(double rate, bool observe) {
   shear_rate = rate;
   drift_parts_.assign(static_cast<std::size_t>(threads), {});
   exact_parts_.assign(static_cast<std::size_t>(threads), 0.0);
-  busy_.assign(static_cast<std::size_t>(threads), 0.0);
-  drift_blocks_.resize(row_blocks(p_.size()));
   const ForceRequest req{rate, dt, true, observe, track_energy};
   // The threads decide on a rebuild from this copy: the one that rebuilds overwrites the list's.
   const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(p_.size());
@@ -150,7 +129,7 @@ void Simulation::sllod_step(double rate, bool observe) {
   sums_ = forces_.finish(req, p_.size());
   if (track_energy) {
     double sum_uxuy = 0.0;
-    for (double b : drift_blocks_) sum_uxuy += b;  // in block order: the same for any split
+    for (const DriftSums& d : drift_parts_) sum_uxuy += d.sum_uxuy;
     // Power of the shear: rate V (S + S_K), with the half-step velocities the forces saw.
     shear_work += dt * rate * (-sums_.virial_xy - p_.mass * sum_uxuy);
     dissipated_energy += sums_.dissipated;

@@ -7,7 +7,6 @@
 #include "sim/contact/pair_forces.hpp"
 #include "sim/core/box.hpp"
 #include "sim/core/particles.hpp"
-#include "sim/core/row_blocks.hpp"
 #include "sim/neighbor/neighbor_list.hpp"
 #include "sim/integrate/sllod.hpp"
 
@@ -75,8 +74,6 @@ class Simulation {
   double displacement_bound() const;
   // How many sllod_steps measured the displacement from the positions (for the benchmark).
   std::int64_t displacement_measurements() const { return displacement_measurements_; }
-  // Each thread's share of the pairs in the split of the last threaded step (empty before one).
-  const std::vector<double>& pair_share() const { return pair_share_; }
 
  private:
   void set_bound(double bound) {
@@ -94,12 +91,7 @@ class Simulation {
   NeighborList list_;
   PairForces forces_;
   ContactSums sums_;
-  // The split of the rows between threads: each thread's share of the pairs, following the
-  // measured speeds (balance_rows); no result depends on it.
-  void balance_rows(int threads);
   std::vector<DriftSums> drift_parts_;  // per-thread sums of the kick-drift
-  std::vector<double> drift_blocks_;    // sum u_x u_y of each row block
-  std::vector<double> pair_share_, busy_;  // shares of the pairs; busy seconds of the last step
   std::vector<double> exact_parts_;     // per-thread max|D|^2, on the steps that measure it
   // Upper bound of max|D| since the last build, valid for the sllod_step that starts at step
   // bound_step_ with the list of build bound_builds_; next_bound_ is thread 0's new one.

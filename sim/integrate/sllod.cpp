@@ -82,26 +82,20 @@ void sllod_kick_second_rows(Particles& p, double half_dt, double shear_rate, std
 }
 
 // Rows [begin, end) in chunks: the vector pass, then the ordered sums (one order on every
-// machine, by row block) and the rare grain that moved more than wrap_small handles, from L1.
+// machine) and the rare grain that moved more than wrap_small handles, from L1.
 DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt, double shear_rate,
-                                std::size_t begin, std::size_t end, double* block_uxuy) {
+                                std::size_t begin, std::size_t end) {
   const KickDriftArrays a = arrays(p);
   const double inv_m = 1.0 / p.mass;
-  constexpr std::size_t kChunk = 32 * kRowBlock;  // chunks of whole row blocks
+  constexpr std::size_t kChunk = 1024;
   DriftSums s;
   for (std::size_t c = begin; c < end; c += kChunk) {
     const std::size_t c_end = std::min(end, c + kChunk);
     kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a, dt, shear_rate, inv_m, b.length, b.offset);
-    for (std::size_t r = c; r < c_end; r += kRowBlock) {
-      const std::size_t r_end = std::min(c_end, r + kRowBlock);
-      double uxuy = 0.0;
-      for (std::size_t i = r; i < r_end; ++i) {
-        uxuy += a.ux[i] * a.uy[i];
-        s.max_speed2 = std::max(s.max_speed2, a.ux[i] * a.ux[i] + a.uy[i] * a.uy[i]);
-        if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
-      }
-      block_uxuy[r / kRowBlock] = uxuy;
-      s.sum_uxuy += uxuy;
+    for (std::size_t i = c; i < c_end; ++i) {
+      s.sum_uxuy += a.ux[i] * a.uy[i];
+      s.max_speed2 = std::max(s.max_speed2, a.ux[i] * a.ux[i] + a.uy[i] * a.uy[i]);
+      if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
     }
   }
   return s;

@@ -8,7 +8,6 @@
 #pragma once
 #include "sim/core/box.hpp"
 #include "sim/core/particles.hpp"
-#include "sim/core/row_blocks.hpp"
 
 namespace granular {
 
@@ -19,12 +18,10 @@ struct DriftSums {
 
 // First half kick, then the drift with the streaming velocity at the mid-point height, for
 // the rows [begin, end), and wraps. It takes the box after its shear_by(shear_rate dt). A pass over all
-// rows is this over [0, N); Simulation::sllod_step gives each thread of its team its rows.
-// begin is a multiple of kRowBlock (row_blocks.hpp): block_uxuy[b] receives the sum u_x u_y
-// of row block b, for a total that does not depend on the split; the returned sum_uxuy is
-// that of [begin, end) summed block by block.
+// rows is this over [0, N); Simulation::sllod_step gives each thread of its team its rows
+// and adds the partial sums in thread order (deterministic for a given thread count).
 DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,
-                                std::size_t begin, std::size_t end, double* block_uxuy);
+                                std::size_t begin, std::size_t end);
 
 // Second half kick of the rows [begin, end). The SLLOD term couples u_x to u_y: here with the
 // updated y velocity (time-symmetric splitting; the first half kick uses the one at the start

@@ -1,7 +1,6 @@
 #include "sim/neighbor/neighbor_list.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -44,7 +43,7 @@ bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const 
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  const std::size_t ints = start_.capacity() + partner_.capacity() + owner_.capacity() + first_owner_.capacity() + old_start_.capacity() +
+  const std::size_t ints = start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
                            prev_start_.capacity() + prev_partner_.capacity() +
                            old_partner_id_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
                            order_.capacity() + index_of_id_.capacity() + candidates_.capacity();
@@ -74,18 +73,9 @@ void NeighborList::restore(const Saved& s) {
 }
 
 void NeighborList::index_owners() {
-  static std::atomic<std::uint64_t> versions{0};
-  version_ = ++versions;
   owner_.resize(partner_.size());
   for (std::size_t i = 0; i + 1 < start_.size(); ++i)
     std::fill(owner_.begin() + start_[i], owner_.begin() + start_[i + 1], static_cast<std::int32_t>(i));
-  const std::size_t n = start_.empty() ? 0 : start_.size() - 1;
-  first_owner_.resize(n);
-  for (std::size_t j = 0; j < n; ++j) first_owner_[j] = static_cast<std::int32_t>(j);
-  for (std::size_t k = 0; k < partner_.size(); ++k) {
-    const auto j = static_cast<std::size_t>(partner_[k]);
-    first_owner_[j] = std::min(first_owner_[j], owner_[k]);
-  }
 }
 
 void NeighborList::import_history(const std::vector<std::int64_t>& ids, const std::vector<double>& ut,

@@ -45,13 +45,6 @@ class NeighborList {
   const std::vector<std::int32_t>& partner() const { return partner_; }
   // The owner row of each slot (the CSR row of start()), for loops over all slots at once.
   const std::vector<std::int32_t>& owner() const { return owner_; }
-  // For each row j the lowest row that lists j as a partner, or j itself: a threaded force loop
-  // whose rows start at b must sum the rows with first_owner < b behind the earlier threads'
-  // reactions (PairForces), and the other rows receive none of those.
-  const std::vector<std::int32_t>& first_owner() const { return first_owner_; }
-  // A number that changes with every build and restore, unique in the process: what a cache
-  // derived from the rows (PairForces) compares.
-  std::uint64_t version() const { return version_; }
   std::vector<double>& tangential_displacement() { return tangential_displacement_; }
   const std::vector<double>& tangential_displacement() const { return tangential_displacement_; }
   std::int64_t builds() const { return builds_; }
@@ -79,8 +72,7 @@ class NeighborList {
   double skin_ = 0.2, max_diameter_ = 1.0;
   double strain_at_build_ = 0.0;
   std::int64_t builds_ = 0;
-  std::uint64_t version_ = 0;
-  std::vector<std::int32_t> start_, partner_, owner_, first_owner_;
+  std::vector<std::int32_t> start_, partner_, owner_;
   std::vector<double> tangential_displacement_;
   // The list before a build, in the rows before its sort (the history is carried over by rows).
   std::vector<std::int32_t> prev_start_, prev_partner_;

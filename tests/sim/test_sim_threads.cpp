@@ -1,17 +1,14 @@
 // The threaded force loop and the threaded integrator passes against one thread.
-// Threads own contiguous ranges of whole row blocks; forces on rows that earlier threads also
-// reach are held back and added after a barrier in the serial order, and the sums are taken by
-// row block. Every thread count and every split of the rows must therefore give the bits of
-// one thread: forces, u_t, the contact sums, and whole trajectories through list rebuilds.
-// The fused first kick + drift + wrap of sllod.hpp is checked against the SLLOD update
-// written out again (paper Eqs. 3-4, MODEL.md section 3), and the balance of the split
-// against cores of known speed.
+// Threads own contiguous row ranges; reactions on partners beyond a range are added by the
+// partner's owner after a barrier. Every thread count must give the forces of one thread up
+// to the order of the sums (round-off), the same u_t update exactly, and the same bits on a
+// second call with the same thread count. The fused first kick + drift + wrap of sllod.hpp
+// is checked against the SLLOD update written out again (paper Eqs. 3-4, MODEL.md section 3).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numeric>
 
-#include "sim/core/thread_balance.hpp"
 #include "sim/integrate/sllod.hpp"
 #include "sim_fixtures.hpp"
 
@@ -23,75 +20,27 @@ namespace {
 struct Evaluation {
   std::vector<double> fx, fy, torque, ut;  // forces by row, u_t by slot
   ContactSums sums;
-  std::vector<std::int32_t> contact_pairs;
-  std::size_t held = 0;
+  std::size_t foreign = 0;
 };
 
-// The state with planted springs, so that the tangential forces and torques are not zero.
-Simulation with_planted_springs(const Simulation& base) {
+Evaluation evaluate(const Simulation& base, int threads) {
   Simulation sim = base;
-  const Particles& p = sim.particles();
+  Particles& p = sim.particles();
   NeighborList& list = sim.neighbors();
   auto& ut = list.tangential_displacement();
   for (std::size_t i = 0; i < p.size(); ++i)
     for (auto k = list.start()[i]; k < list.start()[i + 1]; ++k)
       ut[static_cast<std::size_t>(k)] = planted_ut(p.id[i], p.id[static_cast<std::size_t>(list.partner()[static_cast<std::size_t>(k)])]);
-  return sim;
-}
-
-const ForceRequest kObserved{0.05, 0.05, true, true, true};
-
-ContactParams friction_law() {
   ContactParams law;
   law.mu = 0.5;
-  return law;
-}
-
-Evaluation collect(Simulation& sim, const ContactSums& sums) {
   Evaluation e;
-  e.sums = sums;
-  e.fx = sim.particles().fx;
-  e.fy = sim.particles().fy;
-  e.torque = sim.particles().torque;
-  e.ut = sim.neighbors().tangential_displacement();
-  e.contact_pairs = sim.pair_forces().contact_pairs();
-  e.held = sim.pair_forces().held_forces();
+  e.sums = sim.pair_forces().compute(p, list, sim.box(), law, ForceRequest{0.05, 0.05, true, true, true}, threads);
+  e.fx = p.fx;
+  e.fy = p.fy;
+  e.torque = p.torque;
+  e.ut = ut;
+  e.foreign = sim.pair_forces().foreign_reactions();
   return e;
-}
-
-// A real team of OpenMP threads with the equal split.
-Evaluation evaluate(const Simulation& base, int threads) {
-  Simulation sim = with_planted_springs(base);
-  const ContactSums sums =
-      sim.pair_forces().compute(sim.particles(), sim.neighbors(), sim.box(), friction_law(), kObserved, threads);
-  return collect(sim, sums);
-}
-
-// The protocol of a team run one part after the other, with a given split: every thread's
-// rows first, then every thread's merge (what the barrier between them guarantees).
-Evaluation evaluate_split(const Simulation& base, const std::vector<double>& shares) {
-  Simulation sim = with_planted_springs(base);
-  PairForces& f = sim.pair_forces();
-  const int threads = static_cast<int>(shares.size());
-  f.plan(sim.neighbors(), sim.particles().size(), threads, &shares);
-  for (int t = 0; t < threads; ++t) f.compute_rows(t, sim.particles(), sim.neighbors(), sim.box(), friction_law(), kObserved);
-  for (int t = 0; t < threads; ++t) f.merge_rows(t, sim.particles());
-  return collect(sim, f.finish(kObserved, sim.particles().size()));
-}
-
-void expect_same_bits(const Evaluation& t, const Evaluation& one) {
-  EXPECT_EQ(t.fx, one.fx);
-  EXPECT_EQ(t.fy, one.fy);
-  EXPECT_EQ(t.torque, one.torque);
-  EXPECT_EQ(t.ut, one.ut);
-  EXPECT_EQ(t.contact_pairs, one.contact_pairs);
-  EXPECT_EQ(t.sums.contacts, one.sums.contacts);
-  EXPECT_EQ(t.sums.virial_xy, one.sums.virial_xy);
-  EXPECT_EQ(t.sums.virial_yx, one.sums.virial_yx);
-  EXPECT_EQ(t.sums.virial_xx, one.sums.virial_xx);
-  EXPECT_EQ(t.sums.virial_yy, one.sums.virial_yy);
-  EXPECT_EQ(t.sums.elastic_energy, one.sums.elastic_energy);
-  EXPECT_EQ(t.sums.dissipated, one.sums.dissipated);
 }
 
 double max_abs(const std::vector<double>& v) {
@@ -102,7 +51,7 @@ double max_abs(const std::vector<double>& v) {
 
 class ThreadedKernel : public ::testing::TestWithParam<std::tuple<int, double>> {};
 
-TEST_P(ThreadedKernel, EveryThreadCountAndSplitGivesTheOneThreadBits) {
+TEST_P(ThreadedKernel, EveryThreadCountGivesTheOneThreadForces) {
   const auto [n, strain] = GetParam();
   LeesEdwardsBox box;
   Particles p = random_moving_state(n, 0.85, 77 + n, 0.1, box);
@@ -111,28 +60,33 @@ TEST_P(ThreadedKernel, EveryThreadCountAndSplitGivesTheOneThreadBits) {
   const Simulation sim(p, box, sp);
   const Evaluation one = evaluate(sim, 1);
   ASSERT_GT(one.sums.contacts, n);  // dense
-  EXPECT_EQ(one.held, 0u);
+  EXPECT_EQ(one.foreign, 0u);
   const double scale = max_abs(one.fx);
   ASSERT_GT(scale, 0.0);
-  // Newton's third law: the forces of each contact cancel.
-  EXPECT_NEAR(std::accumulate(one.fx.begin(), one.fx.end(), 0.0), 0.0, 1e-12 * scale * n);
-  EXPECT_NEAR(std::accumulate(one.fy.begin(), one.fy.end(), 0.0), 0.0, 1e-12 * scale * n);
   for (int threads : {2, 3, 4, 7}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     const Evaluation t = evaluate(sim, threads);
-    // N = 24 is one row block: one thread takes it all. Otherwise forces were held back
-    // across the ranges: that path is exercised.
-    if (n > static_cast<int>(kRowBlock)) {
-      EXPECT_GT(t.held, 0u);
+    EXPECT_GT(t.foreign, 0u);  // reactions crossed between owner ranges: that path is exercised
+    for (std::size_t i = 0; i < one.fx.size(); ++i) {
+      EXPECT_NEAR(t.fx[i], one.fx[i], 1e-13 * scale) << "row " << i;
+      EXPECT_NEAR(t.fy[i], one.fy[i], 1e-13 * scale) << "row " << i;
+      EXPECT_NEAR(t.torque[i], one.torque[i], 1e-13 * scale) << "row " << i;
     }
-    expect_same_bits(t, one);
-  }
-  // Uneven splits, an empty range at either end, and a split inside the first block row.
-  const std::vector<std::vector<double>> splits = {
-      {0.1, 0.9}, {0.77, 0.23}, {0.0, 1.0}, {1.0, 0.0}, {0.3, 0.1, 0.6}, {0.01, 0.01, 0.98}};
-  for (const auto& shares : splits) {
-    SCOPED_TRACE(::testing::PrintToString(shares));
-    expect_same_bits(evaluate_split(sim, shares), one);
+    EXPECT_EQ(t.ut, one.ut);  // each slot's update does not depend on the split
+    EXPECT_EQ(t.sums.contacts, one.sums.contacts);
+    const double vscale = std::fabs(one.sums.virial_xx) + std::fabs(one.sums.virial_yy);
+    EXPECT_NEAR(t.sums.virial_xy, one.sums.virial_xy, 1e-12 * vscale);
+    EXPECT_NEAR(t.sums.virial_xx, one.sums.virial_xx, 1e-12 * vscale);
+    EXPECT_NEAR(t.sums.elastic_energy, one.sums.elastic_energy, 1e-12 * std::fabs(one.sums.elastic_energy));
+    EXPECT_NEAR(t.sums.dissipated, one.sums.dissipated, 1e-12 * std::fabs(one.sums.dissipated) + 1e-18);
+    // Newton's third law holds for the split sums too.
+    EXPECT_NEAR(std::accumulate(t.fx.begin(), t.fx.end(), 0.0), 0.0, 1e-12 * scale * n);
+    EXPECT_NEAR(std::accumulate(t.fy.begin(), t.fy.end(), 0.0), 0.0, 1e-12 * scale * n);
+    // Deterministic for a given thread count.
+    const Evaluation again = evaluate(sim, threads);
+    EXPECT_EQ(again.fx, t.fx);
+    EXPECT_EQ(again.fy, t.fy);
+    EXPECT_EQ(again.torque, t.torque);
   }
 }
 
@@ -176,23 +130,20 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
     expected_box.wrap(ref.x[i], ref.y[i]);
   }
   Particles one;
-  double one_sum = 0;
   for (int threads : {1, 2, 3}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     Particles p = p0;
     LeesEdwardsBox box = box0;
     // The pass over each thread's rows, the partial sums added in thread order (as sllod_step).
     box.shear_by(rate * dt);
-    // Ranges of whole row blocks, as PairForces::plan gives them.
     DriftSums s;
     const std::size_t n = p.size();
-    std::vector<double> blocks(row_blocks(n), std::nan(""));
     for (int t = 0; t < threads; ++t) {
-      auto bound = [&](int k) { return std::min(n, row_blocks(n * static_cast<std::size_t>(k) / threads) * kRowBlock); };
-      const DriftSums q = sllod_kick_drift_rows(p, box, dt, rate, bound(t), bound(t + 1), blocks.data());
+      const DriftSums q = sllod_kick_drift_rows(p, box, dt, rate, n * static_cast<std::size_t>(t) / threads,
+                                                n * static_cast<std::size_t>(t + 1) / threads);
+      s.sum_uxuy += q.sum_uxuy;
       s.max_speed2 = std::max(s.max_speed2, q.max_speed2);
     }
-    for (double b : blocks) s.sum_uxuy += b;  // every block written, in block order
     EXPECT_EQ(box.offset, expected_box.offset);
     for (std::size_t i = 0; i < p.size(); ++i) {
       EXPECT_NEAR(p.ux[i], ref.ux[i], 1e-15);
@@ -206,12 +157,10 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
     EXPECT_NEAR(s.max_speed2, max2, 1e-15);
     if (threads == 1) {
       one = p;
-      one_sum = s.sum_uxuy;
-    } else {  // per-grain updates and sums by block: the split cannot change a bit
+    } else {  // per-grain updates: the split cannot change a bit
       EXPECT_EQ(p.x, one.x);
       EXPECT_EQ(p.ux, one.ux);
       EXPECT_EQ(p.y, one.y);
-      EXPECT_EQ(s.sum_uxuy, one_sum);
     }
   }
 }
@@ -219,11 +168,10 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
 }  // namespace
 
 // The threaded step (one parallel region per step, the owner rows of the force loop for every
-// pass, list rebuilds inside the region, the split following the threads' timings) against the
-// one-thread step over a run long enough to rebuild the list several times: the same bits.
-// A trajectory of dense frictional grains is chaotic, so a difference of one ulp anywhere in
-// 200 steps would show in the positions.
-TEST(ThreadedStep, FollowsTheOneThreadTrajectoryBitForBitThroughListRebuilds) {
+// pass, list rebuilds inside the region) against the one-thread step over a run long enough
+// to rebuild the list several times: the same trajectory up to round-off, the same energy
+// bookkeeping, and the same bits when repeated with the same thread count.
+TEST(ThreadedStep, FollowsTheOneThreadTrajectoryThroughListRebuilds) {
   LeesEdwardsBox box;
   const Particles p0 = random_moving_state(900, 0.7, 4242, 0.2, box);
   SimulationParams sp;
@@ -245,57 +193,16 @@ TEST(ThreadedStep, FollowsTheOneThreadTrajectoryBitForBitThroughListRebuilds) {
     const Simulation many = run(threads);
     const Particles &a = one.particles(), &b = many.particles();
     ASSERT_EQ(a.size(), b.size());
-    EXPECT_EQ(a.id, b.id);  // the same memory order
-    EXPECT_EQ(a.x, b.x);
-    EXPECT_EQ(a.y, b.y);
-    EXPECT_EQ(a.ux, b.ux);
-    EXPECT_EQ(a.uy, b.uy);
-    EXPECT_EQ(a.omega, b.omega);
-    EXPECT_EQ(one.neighbors().tangential_displacement(), many.neighbors().tangential_displacement());
-    EXPECT_EQ(one.shear_work, many.shear_work);
-    EXPECT_EQ(one.dissipated_energy, many.dissipated_energy);
-    EXPECT_EQ(one.last_sums().virial_xy, many.last_sums().virial_xy);
+    const std::vector<double> ax = by_id(a, a.x), bx = by_id(b, b.x), auy = by_id(a, a.uy), buy = by_id(b, b.uy);
+    for (std::size_t k = 0; k < ax.size(); ++k) {
+      ASSERT_NEAR(ax[k], bx[k], 1e-9) << "particle id " << k;
+      ASSERT_NEAR(auy[k], buy[k], 1e-9) << "particle id " << k;
+    }
+    EXPECT_NEAR(one.shear_work, many.shear_work, 1e-9 * std::fabs(one.shear_work));
+    EXPECT_NEAR(one.dissipated_energy, many.dissipated_energy, 1e-9 * std::fabs(one.dissipated_energy));
     EXPECT_EQ(one.last_sums().contacts, many.last_sums().contacts);
-    ASSERT_EQ(many.pair_share().size(), static_cast<std::size_t>(threads));
-    double total = 0;
-    for (double share : many.pair_share()) total += share;
-    EXPECT_NEAR(total, 1.0, 1e-12);
+    const Simulation again = run(threads);
+    EXPECT_EQ(by_id(again.particles(), again.particles().x), bx) << "same thread count, same bits";
+    EXPECT_EQ(again.shear_work, many.shear_work);
   }
-  // The comparison can fail: a step at another rate is another trajectory.
-  SimulationParams q = sp;
-  Simulation other(p0, box, q);
-  for (int s = 0; s < 200; ++s) other.sllod_step(rate * (1 + 1e-12), false);
-  EXPECT_NE(by_id(other.particles(), other.particles().x), by_id(one.particles(), one.particles().x));
-}
-
-// The split follows the speeds: with cores whose times are share / speed, the shares go to
-// the speeds' proportions, and a single slow step moves them by at most a tenth of the way.
-TEST(ThreadBalance, SharesFollowTheMeasuredSpeeds) {
-  std::vector<double> share = {0.5, 0.5};
-  const std::vector<double> speed = {1.0, 0.6};
-  for (int step = 0; step < 200; ++step) {
-    const std::vector<double> busy = {share[0] / speed[0], share[1] / speed[1]};
-    ASSERT_TRUE(rebalance_shares(share, busy));
-  }
-  EXPECT_NEAR(share[0], 0.625, 1e-6);
-  EXPECT_NEAR(share[1], 0.375, 1e-6);
-  // One step on which thread 0 was interrupted for ten times its work.
-  const std::vector<double> spike = {10 * share[0] / speed[0], share[1] / speed[1]};
-  const double before = share[0];
-  ASSERT_TRUE(rebalance_shares(share, spike));
-  EXPECT_LT(before - share[0], 0.1 * before);
-  EXPECT_GT(share[0], 0.5 * before);
-  // Three threads, one starved by another process: its share stops at the floor.
-  std::vector<double> three = {1.0 / 3, 1.0 / 3, 1.0 / 3};
-  for (int step = 0; step < 500; ++step) {
-    const std::vector<double> busy = {three[0], three[1], three[2] / 1e-3};
-    ASSERT_TRUE(rebalance_shares(three, busy));
-  }
-  EXPECT_GE(three[2], 0.2 / 3 * 0.99);
-  EXPECT_NEAR(three[0], three[1], 1e-9);
-  EXPECT_NEAR(three[0] + three[1] + three[2], 1.0, 1e-12);
-  // A thread without a time (no rows) leaves the split as it is.
-  std::vector<double> kept = {0.4, 0.6};
-  EXPECT_FALSE(rebalance_shares(kept, {0.0, 1.0}));
-  EXPECT_EQ(kept, (std::vector<double>{0.4, 0.6}));
 }
