@@ -42,10 +42,13 @@ int main(int argc, char** argv) {
     sim.refresh_forces(rate, true);
     const std::int64_t builds0 = sim.neighbors().builds(), measurements0 = sim.displacement_measurements();
     const auto t0 = std::chrono::steady_clock::now();
-    for (long long s = 0; s < steps; ++s) {
-      const bool observe = (sim.step + 1) % series == 0;
-      sim.sllod_step(rate, observe);
+    // As the SLLOD protocol: runs of steps up to the next observation (sllod_steps).
+    for (long long s = 0; s < steps;) {
+      const long long run = std::min<long long>(steps - s, series - sim.step % series);
+      const bool observe = (sim.step + run) % series == 0;
+      sim.sllod_steps(rate, run, observe);
       if (observe) (void)granular::measure(sim);
+      s += run;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     speeds.push_back(double(steps) * double(sim.particles().size()) / seconds);

@@ -50,12 +50,12 @@ double Simulation::displacement_bound() const {
 // thread count; one thread gives the bits of the serial loops).
 template <bool kTeam>
 void Simulation::step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion,
-                           double bound_before) {
+                           double bound_before, const SecondKick* kick_before, bool defer_kick) {
   const double dt = params_.dt;
   const std::size_t n = p_.size();
   const std::vector<std::size_t>& rows = forces_.owner_bounds();
   const auto ut = static_cast<std::size_t>(t);
-  drift_parts_[ut] = sllod_kick_drift_rows(p_, box_, dt, rate, rows[ut], rows[ut + 1]);
+  drift_parts_[ut] = sllod_kick_drift_rows(p_, box_, dt, rate, rows[ut], rows[ut + 1], kick_before);
   if constexpr (kTeam) {
 #pragma omp barrier
   }
@@ -101,10 +101,22 @@ void Simulation::step_rows(int t, double rate, const ForceRequest& req, const Ne
 #pragma omp barrier
     forces_.merge_rows(t, p_);
   }
-  sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
+  if (!defer_kick) sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
 }
 
-void Simulation::sllod_step(double rate, bool observe) {
+void Simulation::sllod_step(double rate, bool observe) { advance(rate, observe, nullptr, false); }
+
+// The second half kick of each step but the last is done in the next step's first pass (the
+// same operations on the same rows: each thread's rows of the merge are its rows of the next
+// drift, since the rows change only at a rebuild, which comes after the drift). Between the
+// steps the velocities are at the half step, so nothing outside sees them.
+void Simulation::sllod_steps(double rate, std::int64_t count, bool observe_last) {
+  const SecondKick kick{0.5 * params_.dt, rate};
+  for (std::int64_t k = 0; k < count; ++k)
+    advance(rate, observe_last && k + 1 == count, k > 0 ? &kick : nullptr, k + 1 < count);
+}
+
+void Simulation::advance(double rate, bool observe, const SecondKick* kick_before, bool defer_kick) {
   const double dt = params_.dt;
   const int threads = std::max(1, params_.threads);
   const double bound_before = displacement_bound();  // read before the step moves on
@@ -120,10 +132,10 @@ void Simulation::sllod_step(double rate, bool observe) {
   // The threads decide on a rebuild from this copy: the one that rebuilds overwrites the list's.
   const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(p_.size());
   if (threads == 1) {
-    step_rows<false>(0, rate, req, criterion, bound_before);
+    step_rows<false>(0, rate, req, criterion, bound_before, kick_before, defer_kick);
   } else {
 #pragma omp parallel num_threads(threads)
-    step_rows<true>(omp_get_thread_num(), rate, req, criterion, bound_before);
+    step_rows<true>(omp_get_thread_num(), rate, req, criterion, bound_before, kick_before, defer_kick);
   }
   set_bound(next_bound_);
   sums_ = forces_.finish(req, p_.size());

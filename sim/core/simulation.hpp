@@ -28,6 +28,10 @@ class Simulation {
   // One velocity-Verlet SLLOD step at the given shear rate. With observe = true the contact
   // sums of this step's force evaluation are kept for observables().
   void sllod_step(double shear_rate, bool observe);
+  // `count` such steps at one rate, the last observed if observe_last: the same bits as
+  // count calls of sllod_step, with one pass over the state fewer per step (each second half
+  // kick is done in the next step's first pass).
+  void sllod_steps(double shear_rate, std::int64_t count, bool observe_last);
   // Recomputes forces at the current positions without touching the contact history
   // (used after a restart or an affine strain step).
   void refresh_forces(double shear_rate, bool observe);
@@ -82,9 +86,12 @@ class Simulation {
     bound_builds_ = list_.builds();
   }
   // The rows of thread t in one SLLOD step (kTeam: inside sllod_step's parallel region).
+  // One SLLOD step; kick_before: the last step's second kick, still to do; defer_kick: leave this
+  // step's second kick to the next step.
+  void advance(double rate, bool observe, const SecondKick* kick_before, bool defer_kick);
   template <bool kTeam>
   void step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion,
-                 double bound_before);
+                 double bound_before, const SecondKick* kick_before, bool defer_kick);
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;

@@ -23,20 +23,31 @@ struct KickDriftArrays {
 // Kick, drift and LeesEdwardsBox::wrap_small for rows [begin, end), as selects. The arrays
 // written are restrict parameters: GCC 12 does not vectorise stores through restrict
 // pointers copied out of a struct.
-GRANULAR_VECTOR_CLONES
-void kick_drift_rows(std::size_t begin, std::size_t end, double* __restrict x, double* __restrict y,
-                     double* __restrict ux, double* __restrict uy, double* __restrict om, const KickDriftArrays& a, double dt, double shear_rate, double inv_m,
-                     double length, double offset) {
+// With kSecondKick, the last step's second half kick (half_dt_before, rate_before) comes
+// first, as kick_second_rows would do it: the same operations, with the velocities kept in
+// registers between the two kicks.
+// (always inlined: each vector clone below must get its own copy of the loop)
+template <bool kSecondKick>
+[[gnu::always_inline]] inline void kick_drift_body(std::size_t begin, std::size_t end, double* __restrict x, double* __restrict y,
+                     double* __restrict ux, double* __restrict uy, double* __restrict om, const KickDriftArrays& a,
+                     double dt, double shear_rate, double inv_m, double length, double offset, double half_dt_before,
+                     double rate_before) {
   const double* __restrict fx = a.fx;
   const double* __restrict fy = a.fy;
   const double* __restrict tq = a.tq;
   const double* __restrict inv_i = a.inv_i;
   const double half_dt = 0.5 * dt;
   for (std::size_t i = begin; i < end; ++i) {
-    double uxi = ux[i], uyi = uy[i];
+    double uxi = ux[i], uyi = uy[i], omi = om[i];
+    if constexpr (kSecondKick) {
+      uyi += half_dt_before * fy[i] * inv_m;
+      uxi += half_dt_before * (fx[i] * inv_m - rate_before * uyi);
+      omi += half_dt_before * tq[i] * inv_i[i];
+    }
     uxi += half_dt * (fx[i] * inv_m - shear_rate * uyi);
     uyi += half_dt * fy[i] * inv_m;
-    om[i] += half_dt * tq[i] * inv_i[i];
+    omi += half_dt * tq[i] * inv_i[i];
+    om[i] = omi;
     ux[i] = uxi;
     uy[i] = uyi;
     const double dxp = dt * uxi, dyp = dt * uyi;
@@ -51,6 +62,22 @@ void kick_drift_rows(std::size_t begin, std::size_t end, double* __restrict x, d
     x[i] = x3 >= length ? x3 - length : x3;
     y[i] = y1;
   }
+}
+
+GRANULAR_VECTOR_CLONES
+void kick_drift_rows(std::size_t begin, std::size_t end, double* __restrict x, double* __restrict y,
+                     double* __restrict ux, double* __restrict uy, double* __restrict om, const KickDriftArrays& a,
+                     double dt, double shear_rate, double inv_m, double length, double offset) {
+  kick_drift_body<false>(begin, end, x, y, ux, uy, om, a, dt, shear_rate, inv_m, length, offset, 0.0, 0.0);
+}
+
+GRANULAR_VECTOR_CLONES
+void kick_kick_drift_rows(std::size_t begin, std::size_t end, double* __restrict x, double* __restrict y,
+                          double* __restrict ux, double* __restrict uy, double* __restrict om,
+                          const KickDriftArrays& a, double dt, double shear_rate, double inv_m, double length,
+                          double offset, double half_dt_before, double rate_before) {
+  kick_drift_body<true>(begin, end, x, y, ux, uy, om, a, dt, shear_rate, inv_m, length, offset, half_dt_before,
+                        rate_before);
 }
 
 // Second half kick for rows [begin, end).
@@ -84,14 +111,18 @@ void sllod_kick_second_rows(Particles& p, double half_dt, double shear_rate, std
 // Rows [begin, end) in chunks: the vector pass, then the ordered sums (one order on every
 // machine) and the rare grain that moved more than wrap_small handles, from L1.
 DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt, double shear_rate,
-                                std::size_t begin, std::size_t end) {
+                                std::size_t begin, std::size_t end, const SecondKick* before) {
   const KickDriftArrays a = arrays(p);
   const double inv_m = 1.0 / p.mass;
   constexpr std::size_t kChunk = 1024;
   DriftSums s;
   for (std::size_t c = begin; c < end; c += kChunk) {
     const std::size_t c_end = std::min(end, c + kChunk);
-    kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a, dt, shear_rate, inv_m, b.length, b.offset);
+    if (before)
+      kick_kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a, dt, shear_rate, inv_m, b.length, b.offset,
+                           before->half_dt, before->shear_rate);
+    else
+      kick_drift_rows(c, c_end, a.x, a.y, a.ux, a.uy, a.om, a, dt, shear_rate, inv_m, b.length, b.offset);
     for (std::size_t i = c; i < c_end; ++i) {
       s.sum_uxuy += a.ux[i] * a.uy[i];
       s.max_speed2 = std::max(s.max_speed2, a.ux[i] * a.ux[i] + a.uy[i] * a.uy[i]);

@@ -20,8 +20,13 @@ struct DriftSums {
 // the rows [begin, end), and wraps. It takes the box after its shear_by(shear_rate dt). A pass over all
 // rows is this over [0, N); Simulation::sllod_step gives each thread of its team its rows
 // and adds the partial sums in thread order (deterministic for a given thread count).
+// With `before`, the second half kick of the last step comes first in the same pass, with
+// the same operations as sllod_kick_second_rows (the same bits, one pass over the state fewer).
+struct SecondKick {
+  double half_dt, shear_rate;
+};
 DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,
-                                std::size_t begin, std::size_t end);
+                                std::size_t begin, std::size_t end, const SecondKick* before = nullptr);
 
 // Second half kick of the rows [begin, end). The SLLOD term couples u_x to u_y: here with the
 // updated y velocity (time-symmetric splitting; the first half kick uses the one at the start

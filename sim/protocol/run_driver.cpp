@@ -157,6 +157,17 @@ void RunDriver::commit_checkpoint(bool with_frame) {
 
 void RunDriver::snapshot_now() { commit_checkpoint(true); }
 
+std::int64_t RunDriver::steps_to_next_event(std::int64_t until) const {
+  const std::int64_t step = sim_->step;
+  const auto& o = config_.output;
+  auto next_multiple = [step](std::int64_t interval) { return (step / interval + 1) * interval; };
+  std::int64_t next = std::min(until, next_multiple(64));
+  next = std::min(next, next_multiple(o.series_interval));
+  next = std::min(next, next_multiple(o.checkpoint_interval));
+  if (o.snapshot_interval > 0) next = std::min(next, next_multiple(o.snapshot_interval));
+  return std::max<std::int64_t>(1, next - step);
+}
+
 bool RunDriver::end_of_step() {
   const std::int64_t step = sim_->step;
   const auto& o = config_.output;

@@ -50,6 +50,11 @@ class RunDriver {
   std::map<std::string, double> protocol_state;
 
   bool observe_due(std::int64_t step) const { return step % config_.output.series_interval == 0; }
+  // How many steps from the current one to the next at which the driver has something to do
+  // (observe, snapshot, checkpoint, progress and signal check every 64 steps), at most up to
+  // step `until`: a stretch that Simulation::sllod_steps may run at once, with end_of_step
+  // after it.
+  std::int64_t steps_to_next_event(std::int64_t until) const;
   // Appends one row of the observables series (measured at the current step).
   void record(const Observables& o);
   // Snapshot and checkpoint when due, progress; returns true if the run must stop now

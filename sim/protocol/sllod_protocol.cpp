@@ -10,8 +10,10 @@ int run_sllod(RunDriver& d) {
   const double rate = p.shear_rate;
   const std::int64_t total = p.steps > 0 ? p.steps : std::llround(p.strain / (rate * d.config().integrator.dt));
   while (sim.step < total) {
-    const bool observe = d.observe_due(sim.step + 1);
-    sim.sllod_step(rate, observe);
+    // The steps up to the next observation, snapshot, checkpoint or progress line at once.
+    const std::int64_t run = d.steps_to_next_event(total);
+    const bool observe = d.observe_due(sim.step + run);
+    sim.sllod_steps(rate, run, observe);
     if (observe) {
       sim.check_stability();
       d.record(measure(sim));

@@ -75,8 +75,9 @@ int run_sweep(RunDriver& d) {
     const std::string label = fmt::format("sweep rate {} of {} ({}, rate {:.3g})", pos + 1, m,
                                           pt.branch == 0 ? "decreasing" : "increasing", pt.shear_rate);
     while (sim.step < window_end) {
-      const bool observe = d.observe_due(sim.step + 1);
-      sim.sllod_step(pt.shear_rate, observe);
+      const std::int64_t run = d.steps_to_next_event(sim.step < window_begin ? window_begin : window_end);
+      const bool observe = d.observe_due(sim.step + run);
+      sim.sllod_steps(pt.shear_rate, run, observe);
       if (observe) {
         sim.check_stability();
         d.record(measure(sim));

@@ -98,3 +98,39 @@ TEST(Sllod, DenseShearGivesPositiveShearStressAndPressure) {
   }
   EXPECT_LT(Sr / samples, -1e-4);
 }
+
+// sllod_steps does each second half kick in the next step's first pass: the same operations,
+// so a run in stretches gives the bits of the same run step by step, at one thread and at two,
+// through list rebuilds, with observed steps, and with a change of rate between stretches.
+TEST(Sllod, RunsOfStepsGiveTheBitsOfSingleSteps) {
+  LeesEdwardsBox box;
+  const Particles p0 = random_moving_state(900, 0.8, 99, 0.2, box);
+  SimulationParams sp;
+  sp.contact.mu = 0.5;
+  sp.skin = 0.05;  // rebuilds within the stretches
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    sp.threads = threads;
+    Simulation single(p0, box, sp), runs(p0, box, sp);
+    const std::vector<std::pair<double, int>> stretches = {{1e-2, 1}, {1e-2, 37}, {2e-2, 50}, {-1e-2, 12}};
+    std::vector<double> stress_single, stress_runs;
+    for (const auto& [rate, count] : stretches) {
+      for (int k = 0; k < count; ++k) single.sllod_step(rate, k + 1 == count);
+      runs.sllod_steps(rate, count, true);
+      stress_single.push_back(measure(single).shear_stress);
+      stress_runs.push_back(measure(runs).shear_stress);
+    }
+    EXPECT_GE(runs.neighbors().builds(), 3) << "the run must cross list rebuilds";
+    const Particles &a = single.particles(), &b = runs.particles();
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.y, b.y);
+    EXPECT_EQ(a.ux, b.ux);
+    EXPECT_EQ(a.uy, b.uy);
+    EXPECT_EQ(a.omega, b.omega);
+    EXPECT_EQ(a.fx, b.fx);
+    EXPECT_EQ(single.shear_work, runs.shear_work);
+    EXPECT_EQ(single.dissipated_energy, runs.dissipated_energy);
+    EXPECT_EQ(stress_single, stress_runs);
+    EXPECT_EQ(single.step, runs.step);
+  }
+}
