@@ -174,7 +174,7 @@ void PairForces::merge_rows(int thread, Particles& p) {
     }
 }
 
-ContactSums PairForces::finish(const ForceRequest& req, std::size_t n) {
+ContactSums PairForces::total() const {
   ContactSums total;
   for (const ContactSums& s : thread_sums_) {
     total.virial_xy += s.virial_xy;
@@ -185,6 +185,11 @@ ContactSums PairForces::finish(const ForceRequest& req, std::size_t n) {
     total.dissipated += s.dissipated;
     total.contacts += s.contacts;
   }
+  return total;
+}
+
+ContactSums PairForces::finish(const ForceRequest& req, std::size_t n) {
+  const ContactSums total = this->total();
   if (req.observe) {
     contact_count_.assign(n, 0);
     contact_pairs_.clear();

@@ -53,6 +53,9 @@ class PairForces {
                     const ForceRequest& req);
   void merge_rows(int t, Particles& p);
   ContactSums finish(const ForceRequest& req, std::size_t n);
+  // The sums of the last call in thread order (what finish returns), without its per-particle
+  // contact counts: safe on one thread after the barrier that ends compute_rows.
+  ContactSums total() const;
   // Per-particle number of contacts (delta >= 0) and the contact pairs of the last observed call.
   const std::vector<std::int32_t>& contact_count() const { return contact_count_; }
   const std::vector<std::int32_t>& contact_pairs() const { return contact_pairs_; }

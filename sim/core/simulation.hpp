@@ -86,12 +86,18 @@ class Simulation {
     bound_builds_ = list_.builds();
   }
   // The rows of thread t in one SLLOD step (kTeam: inside sllod_step's parallel region).
-  // One SLLOD step; kick_before: the last step's second kick, still to do; defer_kick: leave this
-  // step's second kick to the next step.
-  void advance(double rate, bool observe, const SecondKick* kick_before, bool defer_kick);
+  // A stretch of sllod_steps: what every thread starts from.
+  struct Stretch {
+    double rate;
+    std::int64_t count;
+    bool observe_last;
+    double bound;  // displacement_bound() at the start
+    LeesEdwardsBox box;
+    double strain;
+  };
+  // The rows of thread t in a stretch of SLLOD steps (kTeam: inside sllod_steps' region).
   template <bool kTeam>
-  void step_rows(int t, double rate, const ForceRequest& req, const NeighborList::RebuildCriterion& criterion,
-                 double bound_before, const SecondKick* kick_before, bool defer_kick);
+  void stretch_rows(int t, const Stretch& run);
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;

@@ -206,3 +206,40 @@ TEST(ThreadedStep, FollowsTheOneThreadTrajectoryThroughListRebuilds) {
     EXPECT_EQ(again.shear_work, many.shear_work);
   }
 }
+
+// A stretch of steps is one parallel region (sllod_steps): each thread carries its own box,
+// strain and displacement bound, and each second kick moves into the next step's first pass.
+// With list rebuilds inside the stretches it must give the bits of the same steps taken one
+// by one with the same thread count (ThreadSanitizer runs this too, .ci/checks.sh).
+TEST(ThreadedStretch, GivesTheBitsOfSingleStepsWithTheSameThreads) {
+  LeesEdwardsBox box;
+  const Particles p0 = random_moving_state(900, 0.7, 4243, 0.2, box);
+  SimulationParams sp;
+  sp.contact.mu = 0.5;
+  sp.skin = 0.05;
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    sp.threads = threads;
+    Simulation single(p0, box, sp), stretched(p0, box, sp);
+    const auto builds0 = single.neighbors().builds();
+    for (int chunk : {1, 49, 50, 100}) {
+      for (int k = 0; k < chunk; ++k) single.sllod_step(1e-2, k + 1 == chunk);
+      stretched.sllod_steps(1e-2, chunk, true);
+    }
+    EXPECT_GE(single.neighbors().builds() - builds0, 4) << "the run must cross list rebuilds";
+    EXPECT_EQ(single.neighbors().builds(), stretched.neighbors().builds());
+    const Particles &a = single.particles(), &b = stretched.particles();
+    EXPECT_EQ(a.id, b.id);
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.uy, b.uy);
+    EXPECT_EQ(a.omega, b.omega);
+    EXPECT_EQ(single.shear_work, stretched.shear_work);
+    EXPECT_EQ(single.dissipated_energy, stretched.dissipated_energy);
+    EXPECT_EQ(single.last_sums().virial_xy, stretched.last_sums().virial_xy);
+    EXPECT_EQ(single.last_sums().contacts, stretched.last_sums().contacts);
+    EXPECT_EQ(single.strain, stretched.strain);
+    EXPECT_EQ(single.box().offset, stretched.box().offset);
+    EXPECT_EQ(single.step, stretched.step);
+    EXPECT_EQ(single.displacement_bound(), stretched.displacement_bound());
+  }
+}
