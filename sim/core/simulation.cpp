@@ -8,6 +8,7 @@
 
 #include <omp.h>
 
+#include "sim/core/team_barrier.hpp"
 #include "sim/integrate/sllod.hpp"
 
 namespace granular {
@@ -53,7 +54,7 @@ double Simulation::displacement_bound() const {
 // thread 0 keeps the energy books. The reductions add the threads' parts in thread order
 // (deterministic for a given thread count; one thread gives the bits of the serial loops).
 template <bool kTeam>
-void Simulation::stretch_rows(int t, const Stretch& run) {
+void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier) {
   const double dt = params_.dt, rate = run.rate;
   const std::size_t n = p_.size();
   const std::vector<std::size_t>& rows = forces_.owner_bounds();  // re-planned only in the rebuild
@@ -61,6 +62,7 @@ void Simulation::stretch_rows(int t, const Stretch& run) {
   const SecondKick kick{0.5 * dt, rate};
   LeesEdwardsBox box = run.box;
   double strain_now = run.strain, bound_before = run.bound;
+  bool sense = false;  // this thread's side of the barrier
   for (std::int64_t k = 0; k < run.count; ++k) {
     const bool last = k + 1 == run.count;
     box.shear_by(rate * dt);  // the drift does not read the offset; the wrap needs the new one
@@ -69,9 +71,7 @@ void Simulation::stretch_rows(int t, const Stretch& run) {
     // Read before any thread of this step can rebuild (that comes after the first barrier).
     const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(n);
     drift_parts_[ut] = sllod_kick_drift_rows(p_, box, dt, rate, rows[ut], rows[ut + 1], k > 0 ? &kick : nullptr);
-    if constexpr (kTeam) {
-#pragma omp barrier
-    }
+    if constexpr (kTeam) barrier->wait(sense);
     // Every thread takes the same decisions from the same parts.
     double max_speed2 = 0.0, sum_uxuy = 0.0;
     for (const DriftSums& d : drift_parts_) {
@@ -90,9 +90,7 @@ void Simulation::stretch_rows(int t, const Stretch& run) {
     }
     if (criterion.due(bound * bound, strain_now)) {
       exact_parts_[ut] = list_.max_displacement2(p_, box, strain_now, rows[ut], rows[ut + 1]);
-      if constexpr (kTeam) {
-#pragma omp barrier
-      }
+      if constexpr (kTeam) barrier->wait(sense);
       double exact2 = 0.0;
       for (double e : exact_parts_) exact2 = std::max(exact2, e);
       if (t == 0) ++displacement_measurements_;
@@ -114,7 +112,7 @@ void Simulation::stretch_rows(int t, const Stretch& run) {
     bound_before = bound;
     forces_.compute_rows(t, p_, list_, box, params_.contact, req);
     if constexpr (kTeam) {
-#pragma omp barrier
+      barrier->wait(sense);
       forces_.merge_rows(t, p_);
     }
     // Thread 0 reads the threads' sums before any of them can start the next force loop.
@@ -140,10 +138,24 @@ void Simulation::sllod_steps(double rate, std::int64_t count, bool observe_last)
   drift_parts_.assign(static_cast<std::size_t>(threads), {});
   exact_parts_.assign(static_cast<std::size_t>(threads), 0.0);
   if (threads == 1) {
-    stretch_rows<false>(0, run);
+    stretch_rows<false>(0, run, nullptr);
   } else {
+    TeamBarrier barrier(threads);
+    bool full_team = true;
 #pragma omp parallel num_threads(threads)
-    stretch_rows<true>(omp_get_thread_num(), run);
+    {
+      // The rows are planned for `threads`; a smaller team (OMP_THREAD_LIMIT) would leave
+      // rows out and wait forever at the barrier: it does nothing, and the step fails.
+      if (omp_get_num_threads() == threads) {
+        stretch_rows<true>(omp_get_thread_num(), run, &barrier);
+      } else {
+#pragma omp master
+        full_team = false;
+      }
+    }
+    if (!full_team)
+      throw std::runtime_error("OpenMP gave fewer than the " + std::to_string(threads) +
+                               " threads asked for (OMP_THREAD_LIMIT?); run with fewer --threads");
   }
   // The same additions, in the same order, as the threads made to their copies.
   for (std::int64_t k = 0; k < count; ++k) {

@@ -97,7 +97,7 @@ class Simulation {
   };
   // The rows of thread t in a stretch of SLLOD steps (kTeam: inside sllod_steps' region).
   template <bool kTeam>
-  void stretch_rows(int t, const Stretch& run);
+  void stretch_rows(int t, const Stretch& run, class TeamBarrier* barrier);
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;
