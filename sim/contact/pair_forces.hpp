@@ -42,7 +42,7 @@ class PairForces {
                       const ContactParams& law, const ForceRequest& req, int threads);
 
   // The same computation in parts, for a caller that already runs a team of `threads`
-  // (Simulation::sllod_step keeps one parallel region per step): plan() outside or in a
+  // (Simulation::sllod_steps keeps one parallel region per stretch of steps): plan() outside or in a
   // single, then compute_rows(t) on every thread, a barrier, merge_rows(t), and finish()
   // after the region. Thread t owns the rows [owner_bounds()[t], owner_bounds()[t + 1]),
   // balanced by pair count; the integrator's passes use the same rows, so a thread's

@@ -4,7 +4,7 @@
 // in peculiar velocities u = p/m. A step is kick(dt/2), drift(dt), forces, kick(dt/2);
 // forces see the half-step velocities (as in LAMMPS's granular pair styles).
 // The first kick, the drift, the wrap and the largest speed (for the bound on the displacement
-// since the last neighbour build, Simulation::sllod_step) are one pass over the particles.
+// since the last neighbour build, Simulation::sllod_steps) are one pass over the particles.
 #pragma once
 #include "sim/core/box.hpp"
 #include "sim/core/particles.hpp"
@@ -18,7 +18,7 @@ struct DriftSums {
 
 // First half kick, then the drift with the streaming velocity at the mid-point height, for
 // the rows [begin, end), and wraps. It takes the box after its shear_by(shear_rate dt). A pass over all
-// rows is this over [0, N); Simulation::sllod_step gives each thread of its team its rows
+// rows is this over [0, N); Simulation::sllod_steps gives each thread of its team its rows
 // and adds the partial sums in thread order (deterministic for a given thread count).
 // With `before`, the second half kick of the last step comes first in the same pass, with
 // the same operations as sllod_kick_second_rows (the same bits, one pass over the state fewer).
