@@ -124,7 +124,11 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier) {
     }
     if (last) sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
   }
-  if (t == 0) next_bound_ = bound_before;
+  if (t == 0) {  // no thread reads these members inside the stretch (each has its copies)
+    box_ = box;
+    strain = strain_now;
+    next_bound_ = bound_before;
+  }
 }
 
 void Simulation::sllod_step(double rate, bool observe) { sllod_steps(rate, 1, observe); }
@@ -157,12 +161,7 @@ void Simulation::sllod_steps(double rate, std::int64_t count, bool observe_last)
       throw std::runtime_error("OpenMP gave fewer than the " + std::to_string(threads) +
                                " threads asked for (OMP_THREAD_LIMIT?); run with fewer --threads");
   }
-  // The same additions, in the same order, as the threads made to their copies.
-  for (std::int64_t k = 0; k < count; ++k) {
-    box_.shear_by(rate * dt);
-    strain += rate * dt;
-    time += dt;
-  }
+  for (std::int64_t k = 0; k < count; ++k) time += dt;  // as count single steps add it
   step += count;
   shear_rate = rate;
   set_bound(next_bound_);

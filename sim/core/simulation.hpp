@@ -85,7 +85,6 @@ class Simulation {
     bound_step_ = step;
     bound_builds_ = list_.builds();
   }
-  // The rows of thread t in one SLLOD step (kTeam: inside sllod_step's parallel region).
   // A stretch of sllod_steps: what every thread starts from.
   struct Stretch {
     double rate;

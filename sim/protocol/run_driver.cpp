@@ -161,7 +161,7 @@ std::int64_t RunDriver::steps_to_next_event(std::int64_t until) const {
   const std::int64_t step = sim_->step;
   const auto& o = config_.output;
   auto next_multiple = [step](std::int64_t interval) { return (step / interval + 1) * interval; };
-  std::int64_t next = std::min(until, next_multiple(64));
+  std::int64_t next = std::min(until, next_multiple(kProgressEvery));
   next = std::min(next, next_multiple(o.series_interval));
   next = std::min(next, next_multiple(o.checkpoint_interval));
   if (o.snapshot_interval > 0) next = std::min(next, next_multiple(o.snapshot_interval));
@@ -180,7 +180,7 @@ bool RunDriver::end_of_step() {
                  step, options_.output);
     return true;
   }
-  if (tty_ && (step & 63) == 0) {
+  if (tty_ && step % kProgressEvery == 0) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_progress_ > std::chrono::milliseconds(500)) {
       last_progress_ = now;

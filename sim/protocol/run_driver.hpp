@@ -50,8 +50,10 @@ class RunDriver {
   std::map<std::string, double> protocol_state;
 
   bool observe_due(std::int64_t step) const { return step % config_.output.series_interval == 0; }
+  // Steps between two progress lines and signal checks of end_of_step.
+  static constexpr std::int64_t kProgressEvery = 64;
   // How many steps from the current one to the next at which the driver has something to do
-  // (observe, snapshot, checkpoint, progress and signal check every 64 steps), at most up to
+  // (observe, snapshot, checkpoint, progress and signal check), at most up to
   // step `until`: a stretch that Simulation::sllod_steps may run at once, with end_of_step
   // after it.
   std::int64_t steps_to_next_event(std::int64_t until) const;

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "sim/observe/observables.hpp"
+#include "same_state.hpp"
 #include "sim_fixtures.hpp"
 
 using namespace granular;
@@ -121,16 +122,7 @@ TEST(Sllod, RunsOfStepsGiveTheBitsOfSingleSteps) {
       stress_runs.push_back(measure(runs).shear_stress);
     }
     EXPECT_GE(runs.neighbors().builds(), 3) << "the run must cross list rebuilds";
-    const Particles &a = single.particles(), &b = runs.particles();
-    EXPECT_EQ(a.x, b.x);
-    EXPECT_EQ(a.y, b.y);
-    EXPECT_EQ(a.ux, b.ux);
-    EXPECT_EQ(a.uy, b.uy);
-    EXPECT_EQ(a.omega, b.omega);
-    EXPECT_EQ(a.fx, b.fx);
-    EXPECT_EQ(single.shear_work, runs.shear_work);
-    EXPECT_EQ(single.dissipated_energy, runs.dissipated_energy);
+    expect_same_state(single, runs);
     EXPECT_EQ(stress_single, stress_runs);
-    EXPECT_EQ(single.step, runs.step);
   }
 }

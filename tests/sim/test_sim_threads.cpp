@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "sim/integrate/sllod.hpp"
+#include "same_state.hpp"
 #include "sim_fixtures.hpp"
 
 using namespace granular;
@@ -227,19 +228,6 @@ TEST(ThreadedStretch, GivesTheBitsOfSingleStepsWithTheSameThreads) {
       stretched.sllod_steps(1e-2, chunk, true);
     }
     EXPECT_GE(single.neighbors().builds() - builds0, 4) << "the run must cross list rebuilds";
-    EXPECT_EQ(single.neighbors().builds(), stretched.neighbors().builds());
-    const Particles &a = single.particles(), &b = stretched.particles();
-    EXPECT_EQ(a.id, b.id);
-    EXPECT_EQ(a.x, b.x);
-    EXPECT_EQ(a.uy, b.uy);
-    EXPECT_EQ(a.omega, b.omega);
-    EXPECT_EQ(single.shear_work, stretched.shear_work);
-    EXPECT_EQ(single.dissipated_energy, stretched.dissipated_energy);
-    EXPECT_EQ(single.last_sums().virial_xy, stretched.last_sums().virial_xy);
-    EXPECT_EQ(single.last_sums().contacts, stretched.last_sums().contacts);
-    EXPECT_EQ(single.strain, stretched.strain);
-    EXPECT_EQ(single.box().offset, stretched.box().offset);
-    EXPECT_EQ(single.step, stretched.step);
-    EXPECT_EQ(single.displacement_bound(), stretched.displacement_bound());
+    expect_same_state(single, stretched);
   }
 }
