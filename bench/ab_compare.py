@@ -13,7 +13,8 @@ memory bandwidth, so the ratio is that of two busy cores. Prints the median rati
 rounds (> 1: B is faster) and each round's ratio.
 
 With --threads 2 each run needs both cores, so the runs are taken one after the other in the
-order A B B A, and the round's ratio is the geometric mean of the two pairs: a drift of the
+order A B B A (--sequential does the same with one thread, on core 0: each run then has the
+shared cache and the memory bandwidth to itself), and the round's ratio is the geometric mean of the two pairs: a drift of the
 host that is linear over the round cancels; anything faster does not, so take more rounds.
 """
 import argparse
@@ -32,9 +33,11 @@ def start(bench, cpu, work, init, steps):
     return subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
 
 
-def run_team(bench, work, init, steps, threads):
-    out = subprocess.run(lc.bench_cmd(bench, work, init, steps, threads), check=True, capture_output=True,
-                         text=True).stdout
+def run_team(bench, work, init, steps, threads, cpu=None):
+    cmd = lc.bench_cmd(bench, work, init, steps, threads)
+    if cpu is not None:
+        cmd = ["taskset", "-c", str(cpu)] + cmd
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])["particle_steps_per_second"]
 
 
@@ -57,6 +60,9 @@ def main():
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--particle-steps", type=float, default=1.2e7, help="work per run")
     ap.add_argument("--threads", type=int, default=1, help="threads of each run (> 1: runs one after the other)")
+    ap.add_argument("--sequential", action="store_true",
+                    help="one-thread runs one after the other on core 0 (A B B A), each with the caches and "
+                         "memory to itself")
     args = ap.parse_args()
     args.granular = args.a  # the initial states come from build A
     bench_a, bench_b = (os.path.join(os.path.dirname(os.path.abspath(x)), "granular_bench") for x in (args.a, args.b))
@@ -66,11 +72,12 @@ def main():
         steps = max(100, int(round(args.particle_steps / n)))
         ratios, sa, sb = [], [], []
         for _ in range(args.rounds):
-            if args.threads > 1:
-                a0 = run_team(bench_a, work, init, steps, args.threads)
-                b0 = run_team(bench_b, work, init, steps, args.threads)
-                b1 = run_team(bench_b, work, init, steps, args.threads)
-                a1 = run_team(bench_a, work, init, steps, args.threads)
+            if args.threads > 1 or args.sequential:
+                cpu = 0 if args.threads == 1 else None
+                a0 = run_team(bench_a, work, init, steps, args.threads, cpu)
+                b0 = run_team(bench_b, work, init, steps, args.threads, cpu)
+                b1 = run_team(bench_b, work, init, steps, args.threads, cpu)
+                a1 = run_team(bench_a, work, init, steps, args.threads, cpu)
                 ratios.append(math.sqrt((b0 / a0) * (b1 / a1)))
                 sa += [a0, a1]
                 sb += [b0, b1]
@@ -85,7 +92,8 @@ def main():
         print(f"N={n} rate={args.rate}: B/A = {statistics.median(ratios):.3f} (rounds: "
               + " ".join(f"{x:.3f}" for x in ratios)
               + f"); A {statistics.median(sa):.3e}, B {statistics.median(sb):.3e} particle-steps/s "
-              + ("(two busy cores)" if args.threads == 1 else f"({args.threads} threads, one run at a time)"),
+              + ("(two busy cores)" if args.threads == 1 and not args.sequential
+                 else f"({args.threads} threads, one run at a time)"),
               flush=True)
 
 

@@ -13,7 +13,9 @@ namespace granular {
 // how many slots one instruction handles, not a bit of the result.
 // update_history is a template parameter: a loop-invariant select on it keeps GCC 12 from
 // vectorising the loop.
-template <bool kUpdateHistory>
+// Without kObserve the rows that only observables read (kVyx, kVxx, kVyy, kElastic) are left
+// unwritten: four stores and their products per slot fewer on the steps between observations.
+template <bool kUpdateHistory, bool kObserve>
 [[gnu::always_inline]] inline void evaluate_slots(std::size_t k0, std::size_t count, const SlotInputs& in,
                                                    double* __restrict out) {
   const std::int32_t* __restrict owner = in.owner + k0;
@@ -87,10 +89,12 @@ template <bool kUpdateHistory>
     o_ti[m] = contact ? ri * ft : 0.0;
     o_tj[m] = contact ? rj * ft : 0.0;
     o_vxy[m] = contact ? dx * Fy : 0.0;
-    o_vyx[m] = contact ? dy * Fx : 0.0;
-    o_vxx[m] = contact ? dx * Fx : 0.0;
-    o_vyy[m] = contact ? dy * Fy : 0.0;
-    o_el[m] = contact ? 0.5 * kn * delta * delta + 0.5 * kt * ut_new * ut_new : 0.0;
+    if constexpr (kObserve) {
+      o_vyx[m] = contact ? dy * Fx : 0.0;
+      o_vxx[m] = contact ? dx * Fx : 0.0;
+      o_vyy[m] = contact ? dy * Fy : 0.0;
+      o_el[m] = contact ? 0.5 * kn * delta * delta + 0.5 * kt * ut_new * ut_new : 0.0;
+    }
     o_contact[m] = contact ? 1.0 : 0.0;
   }
 }
@@ -103,10 +107,16 @@ template <bool kUpdateHistory>
 
 GRANULAR_VECTOR_CLONES
 void contact_block(std::size_t k0, std::size_t count, const SlotInputs& in, double* __restrict out) {
-  if (in.update_history)
-    evaluate_slots<true>(k0, count, in, out);
-  else
-    evaluate_slots<false>(k0, count, in, out);
+  if (in.observe) {
+    if (in.update_history)
+      evaluate_slots<true, true>(k0, count, in, out);
+    else
+      evaluate_slots<false, true>(k0, count, in, out);
+  } else if (in.update_history) {
+    evaluate_slots<true, false>(k0, count, in, out);
+  } else {
+    evaluate_slots<false, false>(k0, count, in, out);
+  }
 }
 
 }  // namespace granular

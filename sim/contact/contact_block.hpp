@@ -36,6 +36,7 @@ struct SlotInputs {
   LeesEdwardsBox box;
   double kn, kt, eta_n, eta_t, mu, rate, dt;
   bool clipped, update_history;
+  bool observe;  // fill the rows that only observables read (kVyx, kVxx, kVyy, kElastic)
 };
 
 // Slots [k0, k0 + count), count <= kSlotBlock, into out (kSlotRows rows of kSlotBlock).

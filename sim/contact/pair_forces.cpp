@@ -46,7 +46,7 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
   const SlotInputs in{list.owner().data(), partner, p.x.data(), p.y.data(), p.ux.data(), p.uy.data(),
                       p.omega.data(), p.radius.data(), list.tangential_displacement().data(), box,
                       law.kn, law.kt, law.eta_n, law.eta_t, law.mu, req.shear_rate, req.dt,
-                      law.normal_force == NormalForce::clipped, req.update_history};
+                      law.normal_force == NormalForce::clipped, req.update_history, kObserve};
   SlotBlock blk;
   const auto k_last = static_cast<std::size_t>(start[end]);
   std::size_t kb = static_cast<std::size_t>(start[begin]), kb_end = kb;
