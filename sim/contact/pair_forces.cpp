@@ -59,10 +59,11 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
         kb = k;
         kb_end = std::min(k_last, k + kSlotBlock);
         contact_block(kb, kb_end - kb, in, &blk.v[0][0]);
+        // The block's new u_t in one vector copy (a store per slot in the loop below would not be).
+        std::copy(blk.v[kUtNext], blk.v[kUtNext] + (kb_end - kb), ut_slot + kb);
       }
       const std::size_t m = k - kb;
       const auto j = static_cast<std::size_t>(partner[k]);
-      ut_slot[k] = blk.v[kUtNext][m];  // (an in-place update keeps the block loop scalar)
       const double Fx = blk.v[kFx][m], Fy = blk.v[kFy][m];
       if constexpr (kEnergy) {
         s.dissipated += blk.v[kDissipated][m];
