@@ -55,19 +55,24 @@ double Simulation::displacement_bound() const {
 // (deterministic for a given thread count; one thread gives the bits of the serial loops).
 template <bool kTeam>
 void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier) {
-  const double dt = params_.dt, rate = run.rate;
+  const double dt = params_.dt;
+  const StressFeedback* feedback = run.feedback;
+  double rate = run.rate, rate_before = run.rate;  // this step's, and the last step's (its second kick)
   const std::size_t n = p_.size();
   const std::vector<std::size_t>& rows = forces_.owner_bounds();  // re-planned only in the rebuild
   const auto ut = static_cast<std::size_t>(t);
-  const SecondKick kick{0.5 * dt, rate};
   LeesEdwardsBox box = run.box;
+  const double volume = box.area();
   double strain_now = run.strain, bound_before = run.bound;
   bool sense = false;  // this thread's side of the barrier
-  for (std::int64_t k = 0; k < run.count; ++k) {
-    const bool last = k + 1 == run.count;
+  std::int64_t k = 0;
+  for (; k < run.count; ++k) {
     box.shear_by(rate * dt);  // the drift does not read the offset; the wrap needs the new one
     strain_now += rate * dt;
-    const ForceRequest req{rate, dt, true, run.observe_last && last, track_energy};
+    const bool stop = feedback && strain_now - feedback->strain_from >= feedback->strain_span;
+    const bool last = k + 1 == run.count || stop;
+    const SecondKick kick{0.5 * dt, rate_before};
+    const ForceRequest req{rate, dt, true, run.observe_last && k + 1 == run.count, track_energy || feedback};
     // Read before any thread of this step can rebuild (that comes after the first barrier).
     const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(n);
     drift_parts_[ut] = sllod_kick_drift_rows(p_, box, dt, rate, rows[ut], rows[ut + 1], k > 0 ? &kick : nullptr);
@@ -123,21 +128,44 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier) {
       dissipated_energy += sums.dissipated;
     }
     if (last) sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
+    rate_before = rate;
+    if (feedback) {  // every thread, from the same sums (written again only after the next drift's barrier)
+      const double S = -forces_.total().virial_xy / volume;
+      rate += dt * (feedback->target_stress - S) / feedback->Q;
+    }
+    if (last) {
+      ++k;
+      break;
+    }
   }
   if (t == 0) {  // no thread reads these members inside the stretch (each has its copies)
     box_ = box;
     strain = strain_now;
     next_bound_ = bound_before;
+    steps_done_ = k;
+    last_rate_ = rate_before;
+    next_rate_ = rate;
   }
 }
 
 void Simulation::sllod_step(double rate, bool observe) { sllod_steps(rate, 1, observe); }
 
 void Simulation::sllod_steps(double rate, std::int64_t count, bool observe_last) {
-  if (count <= 0) return;
+  run_stretch(rate, count, observe_last, nullptr);
+}
+
+std::int64_t Simulation::sllod_steps(double rate, std::int64_t count, bool observe_last,
+                                     const StressFeedback& feedback) {
+  return run_stretch(rate, count, observe_last, &feedback);
+}
+
+std::int64_t Simulation::run_stretch(double rate, std::int64_t count, bool observe_last,
+                                     const StressFeedback* feedback) {
+  next_rate_ = rate;
+  if (count <= 0) return 0;
   const double dt = params_.dt;
   const int threads = std::max(1, params_.threads);
-  const Stretch run{rate, count, observe_last, displacement_bound(), box_, strain};
+  const Stretch run{rate, count, observe_last, feedback, displacement_bound(), box_, strain};
   forces_.plan(list_, p_.size(), threads);  // the rows of the last second kick
   drift_parts_.assign(static_cast<std::size_t>(threads), {});
   exact_parts_.assign(static_cast<std::size_t>(threads), 0.0);
@@ -161,11 +189,14 @@ void Simulation::sllod_steps(double rate, std::int64_t count, bool observe_last)
       throw std::runtime_error("OpenMP gave fewer than the " + std::to_string(threads) +
                                " threads asked for (OMP_THREAD_LIMIT?); run with fewer --threads");
   }
-  for (std::int64_t k = 0; k < count; ++k) time += dt;  // as count single steps add it
-  step += count;
-  shear_rate = rate;
+  const std::int64_t done = steps_done_;
+  for (std::int64_t k = 0; k < done; ++k) time += dt;  // as single steps add it
+  step += done;
+  shear_rate = last_rate_;
   set_bound(next_bound_);
-  sums_ = forces_.finish(ForceRequest{rate, dt, true, observe_last, track_energy}, p_.size());
+  sums_ = forces_.finish(ForceRequest{last_rate_, dt, true, observe_last && done == count, track_energy || feedback},
+                         p_.size());
+  return done;
 }
 
 void Simulation::refresh_forces(double rate, bool observe) {

@@ -2,6 +2,7 @@
 // time, strain) and the one SLLOD step that every shear protocol is built from.
 #pragma once
 #include <cstdint>
+#include <limits>
 
 #include "sim/contact/contact_law.hpp"
 #include "sim/contact/pair_forces.hpp"
@@ -32,6 +33,19 @@ class Simulation {
   // count calls of sllod_step, with one pass over the state fewer per step (each second half
   // kick is done in the next step's first pass).
   void sllod_steps(double shear_rate, std::int64_t count, bool observe_last);
+  // Stress control (MODEL.md, SC): after each step the rate follows d(rate)/dt = (S0 - S)/Q by
+  // explicit Euler, rate += dt (S0 - S)/Q, with S = -virial_xy/V of that step's contact forces.
+  // A stretch with this feedback ends early, after the step at which strain - strain_from
+  // reaches strain_span (all threads see the same strain, so they stop together).
+  struct StressFeedback {
+    double target_stress = 0, Q = 1;
+    double strain_from = 0, strain_span = std::numeric_limits<double>::infinity();
+  };
+  // Up to `count` steps starting at `shear_rate` under the feedback, the last observed if
+  // observe_last and the stretch ran to `count`: the same bits as single steps with the rate
+  // updated between them. Returns the steps done; the rate for the next one is next_shear_rate().
+  std::int64_t sllod_steps(double shear_rate, std::int64_t count, bool observe_last, const StressFeedback& feedback);
+  double next_shear_rate() const { return next_rate_; }
   // Recomputes forces at the current positions without touching the contact history
   // (used after a restart or an affine strain step).
   void refresh_forces(double shear_rate, bool observe);
@@ -90,10 +104,12 @@ class Simulation {
     double rate;
     std::int64_t count;
     bool observe_last;
+    const StressFeedback* feedback;  // null: one rate for the whole stretch
     double bound;  // displacement_bound() at the start
     LeesEdwardsBox box;
     double strain;
   };
+  std::int64_t run_stretch(double shear_rate, std::int64_t count, bool observe_last, const StressFeedback* feedback);
   // The rows of thread t in a stretch of SLLOD steps (kTeam: inside sllod_steps' region).
   template <bool kTeam>
   void stretch_rows(int t, const Stretch& run, class TeamBarrier* barrier);
@@ -108,6 +124,8 @@ class Simulation {
   // Upper bound of max|D| since the last build, valid for the sllod_step that starts at step
   // bound_step_ with the list of build bound_builds_; next_bound_ is thread 0's new one.
   double displacement_bound_ = 0.0, next_bound_ = 0.0;
+  double next_rate_ = 0.0, last_rate_ = 0.0;  // thread 0's: the rate after the stretch, and of its last step
+  std::int64_t steps_done_ = 0;               // thread 0's: the steps of the stretch
   std::int64_t bound_step_ = -1, bound_builds_ = -1;
   std::int64_t displacement_measurements_ = 0;
 };

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fmt/format.h>
 
 #include "sim/observe/block_average.hpp"
@@ -11,7 +12,6 @@ namespace granular {
 int run_stress_control(RunDriver& d) {
   const auto& p = d.config().protocol;
   Simulation& sim = d.sim();
-  const double dt = d.config().integrator.dt, V = sim.box().area();
   auto& st = d.protocol_state;
   // The rate for the next step is part of the protocol state (exact on resume).
   if (!st.count("sc_rate")) st["sc_rate"] = p.initial_shear_rate;
@@ -23,15 +23,25 @@ int run_stress_control(RunDriver& d) {
   auto finished = [&] {
     return p.steps > 0 ? sim.step - first_step >= p.steps : sim.strain - first_strain >= p.strain;
   };
+  // The rate equation is applied inside the stretch, after every step (Simulation::StressFeedback:
+  // explicit Euler of d(rate)/dt = (S0 - S)/Q, S from that step's contact forces); a run to a
+  // strain stops at the step that reaches it, as single steps would.
+  Simulation::StressFeedback law{p.target_stress, p.Q};
+  if (p.steps <= 0) {
+    law.strain_from = first_strain;
+    law.strain_span = p.strain;
+  }
+  const std::int64_t until = p.steps > 0 ? first_step + p.steps : std::numeric_limits<std::int64_t>::max();
   while (!finished()) {
-    const bool observe = d.observe_due(sim.step + 1);
-    sim.sllod_step(rate, true);  // S is needed at every step for the rate equation
-    if (observe) {
+    // The steps up to the next observation, snapshot, checkpoint or progress line at once.
+    const std::int64_t run = d.steps_to_next_event(until);
+    const bool observe = d.observe_due(sim.step + run);
+    const std::int64_t done = sim.sllod_steps(rate, run, observe, law);
+    rate = sim.next_shear_rate();
+    if (observe && done == run) {
       sim.check_stability();
       d.record(measure(sim));
     }
-    const double S = -sim.last_sums().virial_xy / V;
-    rate += dt * (p.target_stress - S) / p.Q;  // explicit Euler of d(rate)/dt = (S0 - S)/Q
     st["sc_rate"] = rate;
     const double f = p.steps > 0 ? double(sim.step - first_step) / double(p.steps)
                                  : (sim.strain - first_strain) / p.strain;

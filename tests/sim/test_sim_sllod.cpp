@@ -126,3 +126,58 @@ TEST(Sllod, RunsOfStepsGiveTheBitsOfSingleSteps) {
     EXPECT_EQ(stress_single, stress_runs);
   }
 }
+
+// Stress control in stretches (Simulation::StressFeedback): the rate equation applied inside a
+// stretch after every step gives the bits of single steps with the protocol's update between
+// them, rate += dt (S0 - S)/Q with S = -virial_xy/V, at one thread and at two, through list
+// rebuilds; a stretch bounded by a strain stops at the step at which single steps would.
+TEST(Sllod, StressFeedbackInStretchesGivesTheBitsOfSingleSteps) {
+  LeesEdwardsBox box;
+  const Particles p0 = random_moving_state(900, 0.8, 7, 0.2, box);
+  SimulationParams sp;
+  sp.contact.mu = 0.5;
+  sp.skin = 0.05;  // rebuilds within the stretches
+  const double dt = sp.dt, V = box.area();
+  Simulation::StressFeedback law;
+  law.target_stress = 2e-3;
+  law.Q = 0.5;  // strong feedback: the rate moves by a large factor within the run
+  for (int threads : {1, 2}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    sp.threads = threads;
+    Simulation single(p0, box, sp), runs(p0, box, sp);
+    double rate_single = 1e-2, rate_runs = 1e-2;
+    std::vector<double> rates;
+    for (int count : {1, 40, 64, 23}) {
+      for (int k = 0; k < count; ++k) {
+        single.sllod_step(rate_single, k + 1 == count);
+        rate_single += dt * (law.target_stress - (-single.last_sums().virial_xy / V)) / law.Q;
+        rates.push_back(rate_single);
+      }
+      EXPECT_EQ(runs.sllod_steps(rate_runs, count, true, law), count);
+      rate_runs = runs.next_shear_rate();
+      EXPECT_EQ(rate_runs, rate_single);
+      EXPECT_EQ(runs.shear_rate, single.shear_rate);
+      EXPECT_EQ(measure(single).shear_stress, measure(runs).shear_stress);
+    }
+    EXPECT_GT(std::fabs(rates.back() / rates.front() - 1.0), 0.2) << "the feedback must move the rate";
+    EXPECT_GE(runs.neighbors().builds(), 2) << "the run must cross list rebuilds";
+    expect_same_state(single, runs);
+
+    // To a strain: single steps until strain - from >= span; the stretch asked for more steps.
+    Simulation::StressFeedback to_strain = law;
+    to_strain.strain_from = single.strain;
+    to_strain.strain_span = 20.5 * dt * rate_single;  // about 20 steps at the current rate
+    std::int64_t steps_single = 0;
+    while (single.strain - to_strain.strain_from < to_strain.strain_span) {
+      single.sllod_step(rate_single, false);
+      rate_single += dt * (law.target_stress - (-single.last_sums().virial_xy / V)) / law.Q;
+      ++steps_single;
+    }
+    const std::int64_t done = runs.sllod_steps(rate_runs, 1000, true, to_strain);
+    EXPECT_EQ(done, steps_single);
+    EXPECT_GT(done, 5);
+    EXPECT_LT(done, 1000);
+    EXPECT_EQ(runs.next_shear_rate(), rate_single);
+    expect_same_state(single, runs);
+  }
+}

@@ -231,3 +231,35 @@ TEST(ThreadedStretch, GivesTheBitsOfSingleStepsWithTheSameThreads) {
     expect_same_state(single, stretched);
   }
 }
+
+// The stress-control feedback inside a threaded stretch: every thread updates its rate from
+// the same sums after the force loop's barrier (no serial part); the same bits as threaded
+// single steps with the rate updated between them, at 2 and 3 threads (in the TSan set).
+TEST(ThreadedStretch, StressFeedbackGivesTheBitsOfSingleStepsWithTheSameThreads) {
+  LeesEdwardsBox box;
+  const Particles p0 = random_moving_state(900, 0.7, 4244, 0.2, box);
+  SimulationParams sp;
+  sp.contact.mu = 0.5;
+  sp.skin = 0.05;
+  Simulation::StressFeedback law;
+  law.target_stress = 1e-3;
+  law.Q = 0.5;
+  const double V = box.area();
+  for (int threads : {2, 3}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    sp.threads = threads;
+    Simulation single(p0, box, sp), stretched(p0, box, sp);
+    double rate_single = 1e-2, rate_stretched = 1e-2;
+    for (int chunk : {1, 49, 64}) {
+      for (int k = 0; k < chunk; ++k) {
+        single.sllod_step(rate_single, k + 1 == chunk);
+        rate_single += sp.dt * (law.target_stress - (-single.last_sums().virial_xy / V)) / law.Q;
+      }
+      stretched.sllod_steps(rate_stretched, chunk, true, law);
+      rate_stretched = stretched.next_shear_rate();
+      EXPECT_EQ(rate_stretched, rate_single);
+    }
+    EXPECT_NE(rate_single, 1e-2);
+    expect_same_state(single, stretched);
+  }
+}
