@@ -235,6 +235,7 @@ SummaryStats RunDriver::summarize(double from_strain, std::int64_t from_step) co
 }
 
 void RunDriver::finish(const SummaryStats& s, const std::map<std::string, double>& extra) {
+  final_speed_ = particle_steps_per_second();  // the steps' own speed: before the last checkpoint's write
   std::map<std::string, double> a = {{"S_mean", s.S_mean},
                                      {"S_err", s.S_err},
                                      {"P_mean", s.P_mean},
@@ -248,7 +249,7 @@ void RunDriver::finish(const SummaryStats& s, const std::map<std::string, double
                                      {"block_size", double(s.block_size)},
                                      {"rows", double(s.rows)},
                                      {"steps", double(sim_->step)},
-                                     {"particle_steps_per_second", particle_steps_per_second()},
+                                     {"particle_steps_per_second", final_speed_},
                                      {"energy_balance_residual", energy_imbalance_},
                                      {"completed", 1.0}};
   for (const auto& [k, v] : extra) a[k] = v;
@@ -264,7 +265,7 @@ void RunDriver::print_summary(const SummaryStats& s) const {
              s.window_strain_end, s.rows, s.block_size);
   fmt::print("  S = {:.6g} +- {:.2g}\n  P = {:.6g} +- {:.2g}\n  Z = {:.6g} +- {:.2g}\n  T = {:.6g} +- {:.2g}\n",
              s.S_mean, s.S_err, s.P_mean, s.P_err, s.Z_mean, s.Z_err, s.T_mean, s.T_err);
-  fmt::print("  speed: {:.4g} particle-steps/s\n", particle_steps_per_second());
+  fmt::print("  speed: {:.4g} particle-steps/s\n", final_speed_ > 0 ? final_speed_ : particle_steps_per_second());
 }
 
 }  // namespace granular

@@ -105,6 +105,7 @@ class RunDriver {
   void check_energy_balance();
   bool energy_warned_ = false;
   double energy_imbalance_ = 0;  // relative residual of the energy balance since the first row
+  double final_speed_ = 0;       // particle-steps per second of the run, fixed by finish()
 
  public:
   double energy_imbalance() const { return energy_imbalance_; }
