@@ -130,6 +130,8 @@ void PairForces::plan(const NeighborList& list, std::size_t n, int threads) {
   bounds_[0] = 0;
   if (start.size() != n + 1) {  // no list (yet): equal rows
     for (int k = 1; k < threads; ++k) bounds_[static_cast<std::size_t>(k)] = n * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads);
+    shared_.assign(static_cast<std::size_t>(threads), {});
+    shared_layout_ = 0;
     return;
   }
   const double pairs_per_thread = double(list.pair_count()) / threads;
@@ -137,6 +139,41 @@ void PairForces::plan(const NeighborList& list, std::size_t n, int threads) {
     const auto target = static_cast<std::int32_t>(pairs_per_thread * k);
     bounds_[static_cast<std::size_t>(k)] =
         static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target) - start.begin());
+  }
+  find_shared_rows(list, n, threads);
+}
+
+// The partners beyond each thread's rows, marked, then gathered into ranges per thread. Rows
+// are sorted by cell, so these are the first cell row or so of each thread, and for the last
+// thread also the top cell row (partners of the bottom one across the periodic boundary);
+// gaps of fewer than kGap rows are closed (a shared range may hold rows nobody else reads:
+// they only wait a little longer). Found once per list layout and split.
+void PairForces::find_shared_rows(const NeighborList& list, std::size_t n, int threads) {
+  if (shared_layout_ == list.layout_version() && shared_.size() == static_cast<std::size_t>(threads)) return;
+  constexpr std::size_t kGap = 64;
+  shared_.assign(static_cast<std::size_t>(threads), {});
+  shared_layout_ = list.layout_version();
+  if (threads == 1) return;
+  const auto& start = list.start();
+  const auto& partner = list.partner();
+  read_by_earlier_.assign(n, 0);
+  for (int t = 0; t < threads; ++t) {
+    const std::size_t b = bounds_[static_cast<std::size_t>(t)], e = bounds_[static_cast<std::size_t>(t) + 1];
+    for (auto k = static_cast<std::size_t>(start[b]); k < static_cast<std::size_t>(start[e]); ++k) {
+      const auto j = static_cast<std::size_t>(partner[k]);
+      if (j >= e) read_by_earlier_[j] = 1;
+    }
+  }
+  for (int t = 1; t < threads; ++t) {
+    const std::size_t b = bounds_[static_cast<std::size_t>(t)], e = bounds_[static_cast<std::size_t>(t) + 1];
+    RowRanges& ranges = shared_[static_cast<std::size_t>(t)];
+    for (std::size_t i = b; i < e; ++i) {
+      if (!read_by_earlier_[i]) continue;
+      if (!ranges.empty() && i - ranges.back().second < kGap)
+        ranges.back().second = i + 1;
+      else
+        ranges.emplace_back(i, i + 1);
+    }
   }
 }
 

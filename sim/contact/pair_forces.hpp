@@ -3,6 +3,7 @@
 // velocity difference is (u_i - u_j) + shear_rate * dy e_x (MODEL.md section 3).
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sim/contact/contact_law.hpp"
@@ -52,6 +53,11 @@ class PairForces {
   void compute_rows(int t, Particles& p, NeighborList& list, const LeesEdwardsBox& box, const ContactParams& law,
                     const ForceRequest& req);
   void merge_rows(int t, Particles& p);
+  // The rows of thread t that the loops of threads before it read (their partners) or add
+  // reactions to: sorted, disjoint ranges. Thread t may move its other rows as soon as its own
+  // loop is done; these only once the threads before it are done too, and after merge_rows(t).
+  using RowRanges = std::vector<std::pair<std::size_t, std::size_t>>;
+  const RowRanges& shared_rows(int t) const { return shared_[static_cast<std::size_t>(t)]; }
   ContactSums finish(const ForceRequest& req, std::size_t n);
   // The sums of the last call in thread order (what finish returns), without its per-particle
   // contact counts: safe on one thread after the barrier that ends compute_rows.
@@ -70,7 +76,11 @@ class PairForces {
 
  private:
   std::vector<std::size_t> bounds_;                     // owner ranges of the threads
+  std::vector<RowRanges> shared_;                       // shared_rows of each thread
+  std::uint64_t shared_layout_ = 0;                     // the list layout shared_ was found for
+  std::vector<std::uint8_t> read_by_earlier_;           // scratch of find_shared_rows
   std::vector<std::vector<ForeignForce>> thread_foreign_;  // reactions on other threads' rows
+  void find_shared_rows(const NeighborList& list, std::size_t n, int threads);
   std::vector<ContactSums> thread_sums_;
   std::vector<std::vector<std::int32_t>> thread_pairs_;
   std::vector<std::int32_t> contact_count_, contact_pairs_;

@@ -54,34 +54,68 @@ double Simulation::displacement_bound() const {
 // thread 0 keeps the energy books. The reductions add the threads' parts in thread order
 // (deterministic for a given thread count; one thread gives the bits of the serial loops).
 template <bool kTeam>
-void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier) {
+void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, TeamFlags* done) {
   const double dt = params_.dt;
   const StressFeedback* feedback = run.feedback;
   double rate = run.rate, rate_before = run.rate;  // this step's, and the last step's (its second kick)
   const std::size_t n = p_.size();
   const std::vector<std::size_t>& rows = forces_.owner_bounds();  // re-planned only in the rebuild
   const auto ut = static_cast<std::size_t>(t);
+  const int threads = kTeam ? params_.threads : 1;
   LeesEdwardsBox box = run.box;
   const double volume = box.area();
   double strain_now = run.strain, bound_before = run.bound;
   bool sense = false;  // this thread's side of the barrier
+  // A pass over this thread's rows: first those that no other thread reads, then, once the
+  // threads before this one have finished their force loop of this step and their reactions
+  // on these rows are added, the shared rows (PairForces::shared_rows). `pass(b, e)` moves rows
+  // [b, e); the rows go in order within each group.
+  // The first pass of a stretch takes the rows in the same order (without waiting), so that
+  // its sums add up as every later pass's do: a stretch gives the bits of single steps.
+  auto in_pass_order = [&](std::int64_t step_count, bool after_loop, auto&& pass) {
+    if constexpr (kTeam) {
+      std::size_t from = rows[ut];
+      for (const auto& [b, e] : forces_.shared_rows(t)) {
+        if (b > from) pass(from, b);
+        from = e;
+      }
+      if (from < rows[ut + 1]) pass(from, rows[ut + 1]);
+      if (after_loop) {
+        for (int u = 0; u < t; ++u) done->wait_for(u, step_count);
+        forces_.merge_rows(t, p_);
+      }
+      for (const auto& [b, e] : forces_.shared_rows(t)) pass(b, e);
+    } else {
+      (void)step_count;
+      (void)after_loop;
+      pass(rows[ut], rows[ut + 1]);
+    }
+  };
+  auto after_force_loop = [&](std::int64_t step_count, auto&& pass) { in_pass_order(step_count, true, pass); };
+  // The first step's first half kick and drift, with the forces of the step before the stretch
+  // (the drift does not read the offset; the wrap needs the new one). The drift's sums go to
+  // alternate halves of drift_parts_, so that a thread writing the next step's never meets one
+  // still reading this step's (a barrier lies between).
+  box.shear_by(rate * dt);
+  strain_now += rate * dt;
+  // Read before any thread can rebuild (that comes after the next barrier).
+  NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(n);
+  DriftSums* parts = drift_parts_.data();
+  const auto nt = static_cast<std::size_t>(threads);
+  parts[ut] = {};
+  in_pass_order(0, false, [&](std::size_t b, std::size_t e) { sllod_kick_drift_rows(p_, box, dt, rate, b, e, parts[ut]); });
+  if constexpr (kTeam) barrier->wait(sense);
   std::int64_t k = 0;
   for (; k < run.count; ++k) {
-    box.shear_by(rate * dt);  // the drift does not read the offset; the wrap needs the new one
-    strain_now += rate * dt;
     const bool stop = feedback && strain_now - feedback->strain_from >= feedback->strain_span;
     const bool last = k + 1 == run.count || stop;
-    const SecondKick kick{0.5 * dt, rate_before};
     const ForceRequest req{rate, dt, true, run.observe_last && k + 1 == run.count, track_energy || feedback};
-    // Read before any thread of this step can rebuild (that comes after the first barrier).
-    const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(n);
-    drift_parts_[ut] = sllod_kick_drift_rows(p_, box, dt, rate, rows[ut], rows[ut + 1], k > 0 ? &kick : nullptr);
-    if constexpr (kTeam) barrier->wait(sense);
+    const DriftSums* this_step = parts + (static_cast<std::size_t>(k) % 2) * nt;
     // Every thread takes the same decisions from the same parts.
     double max_speed2 = 0.0, sum_uxuy = 0.0;
-    for (const DriftSums& d : drift_parts_) {
-      max_speed2 = std::max(max_speed2, d.max_speed2);
-      sum_uxuy += d.sum_uxuy;
+    for (std::size_t u = 0; u < nt; ++u) {
+      max_speed2 = std::max(max_speed2, this_step[u].max_speed2);
+      sum_uxuy += this_step[u].sum_uxuy;
     }
     // The bound on max|D| (neighbor_list.cpp) after this drift: it moved each grain by dt u plus
     // the streaming dt rate (y + dt u_y / 2), whose part dt rate (y - y(0)) is not affine; 8 ulps
@@ -116,27 +150,45 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier) {
     }
     bound_before = bound;
     forces_.compute_rows(t, p_, list_, box, params_.contact, req);
-    if constexpr (kTeam) {
-      barrier->wait(sense);
-      forces_.merge_rows(t, p_);
-    }
-    // Thread 0 reads the threads' sums before any of them can start the next force loop.
-    if (t == 0 && track_energy) {
+    // No barrier here: a thread's rows that no other thread reads move on at once (below); the
+    // sums of all threads are read only once each thread has published its loop's end.
+    if constexpr (kTeam) done->publish(t, k + 1);
+    // The sums of all threads' loops (written again only after the next barrier), once each
+    // thread has published its loop's end: thread 0 keeps the energy books with them.
+    auto books = [&]() {
+      if constexpr (kTeam)
+        for (int u = 0; u < threads; ++u) done->wait_for(u, k + 1);
       const ContactSums sums = forces_.total();
-      // Power of the shear: rate V (S + S_K), with the half-step velocities the forces saw.
-      shear_work += dt * rate * (-sums.virial_xy - p_.mass * sum_uxuy);
-      dissipated_energy += sums.dissipated;
-    }
-    if (last) sllod_kick_second_rows(p_, 0.5 * dt, rate, rows[ut], rows[ut + 1]);
+      if (t == 0 && track_energy) {
+        // Power of the shear: rate V (S + S_K), with the half-step velocities the forces saw.
+        shear_work += dt * rate * (-sums.virial_xy - p_.mass * sum_uxuy);
+        dissipated_energy += sums.dissipated;
+      }
+      return sums;
+    };
     rate_before = rate;
-    if (feedback) {  // every thread, from the same sums (written again only after the next drift's barrier)
-      const double S = -forces_.total().virial_xy / volume;
+    if (feedback) {  // every thread, from the same sums: the next step's rate before its first pass
+      const double S = -books().virial_xy / volume;
       rate += dt * (feedback->target_stress - S) / feedback->Q;
     }
+    const bool books_after_pass = !feedback && t == 0 && track_energy;
     if (last) {
+      after_force_loop(k + 1, [&](std::size_t b, std::size_t e) { sllod_kick_second_rows(p_, 0.5 * dt, rate_before, b, e); });
+      if (books_after_pass) books();
       ++k;
       break;
     }
+    // The next step: its box, its criterion, and its first pass (this step's second half kick,
+    // the next one's first half kick and drift).
+    box.shear_by(rate * dt);
+    strain_now += rate * dt;
+    criterion = list_.rebuild_criterion(n);
+    DriftSums& next = parts[(static_cast<std::size_t>(k + 1) % 2) * nt + ut];
+    next = {};
+    const SecondKick kick{0.5 * dt, rate_before};
+    after_force_loop(k + 1, [&](std::size_t b, std::size_t e) { sllod_kick_drift_rows(p_, box, dt, rate, b, e, next, &kick); });
+    if (books_after_pass) books();
+    if constexpr (kTeam) barrier->wait(sense);
   }
   if (t == 0) {  // no thread reads these members inside the stretch (each has its copies)
     box_ = box;
@@ -167,19 +219,20 @@ std::int64_t Simulation::run_stretch(double rate, std::int64_t count, bool obser
   const int threads = std::max(1, params_.threads);
   const Stretch run{rate, count, observe_last, feedback, displacement_bound(), box_, strain};
   forces_.plan(list_, p_.size(), threads);  // the rows of the last second kick
-  drift_parts_.assign(static_cast<std::size_t>(threads), {});
+  drift_parts_.assign(2 * static_cast<std::size_t>(threads), {});
   exact_parts_.assign(static_cast<std::size_t>(threads), 0.0);
   if (threads == 1) {
-    stretch_rows<false>(0, run, nullptr);
+    stretch_rows<false>(0, run, nullptr, nullptr);
   } else {
     TeamBarrier barrier(threads);
+    TeamFlags loops_done(threads);
     bool full_team = true;
 #pragma omp parallel num_threads(threads)
     {
       // The rows are planned for `threads`; a smaller team (OMP_THREAD_LIMIT) would leave
       // rows out and wait forever at the barrier: it does nothing, and the step fails.
       if (omp_get_num_threads() == threads) {
-        stretch_rows<true>(omp_get_thread_num(), run, &barrier);
+        stretch_rows<true>(omp_get_thread_num(), run, &barrier, &loops_done);
       } else {
 #pragma omp master
         full_team = false;

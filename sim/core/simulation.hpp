@@ -112,14 +112,14 @@ class Simulation {
   std::int64_t run_stretch(double shear_rate, std::int64_t count, bool observe_last, const StressFeedback* feedback);
   // The rows of thread t in a stretch of SLLOD steps (kTeam: inside sllod_steps' region).
   template <bool kTeam>
-  void stretch_rows(int t, const Stretch& run, class TeamBarrier* barrier);
+  void stretch_rows(int t, const Stretch& run, class TeamBarrier* barrier, class TeamFlags* loops_done);
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;
   NeighborList list_;
   PairForces forces_;
   ContactSums sums_;
-  std::vector<DriftSums> drift_parts_;  // per-thread sums of the kick-drift
+  std::vector<DriftSums> drift_parts_;  // per-thread sums of the kick-drift, of even and odd steps
   std::vector<double> exact_parts_;     // per-thread max|D|^2, on the steps that measure it
   // Upper bound of max|D| since the last build, valid for the sllod_step that starts at step
   // bound_step_ with the list of build bound_builds_; next_bound_ is thread 0's new one.

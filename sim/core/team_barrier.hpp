@@ -5,7 +5,9 @@
 // The counter's release-acquire pairs order every write before wait() before every read after.
 #pragma once
 #include <atomic>
+#include <cstdint>
 #include <thread>
+#include <vector>
 
 namespace granular {
 
@@ -30,6 +32,28 @@ class TeamBarrier {
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<bool> released_{false};
   int threads_;
+};
+
+// One counter per thread, for waits on particular threads instead of all: thread t publishes
+// how many steps' force loops it has finished; another waits until that count is reached. The
+// release-acquire pair orders the publisher's writes before the waiter's reads.
+class TeamFlags {
+ public:
+  explicit TeamFlags(int threads) : flags_(static_cast<std::size_t>(threads)) {}
+  void publish(int t, std::int64_t value) { flags_[static_cast<std::size_t>(t)].v.store(value, std::memory_order_release); }
+  void wait_for(int t, std::int64_t value) const {
+    const auto& f = flags_[static_cast<std::size_t>(t)].v;
+    for (int spin = 0; f.load(std::memory_order_acquire) < value; ++spin) {
+      if (spin >= kSpins) std::this_thread::yield();
+    }
+  }
+
+ private:
+  static constexpr int kSpins = 1 << 14;
+  struct alignas(64) Flag {
+    std::atomic<std::int64_t> v{0};
+  };
+  std::vector<Flag> flags_;
 };
 
 }  // namespace granular

@@ -110,12 +110,12 @@ void sllod_kick_second_rows(Particles& p, double half_dt, double shear_rate, std
 
 // Rows [begin, end) in chunks: the vector pass, then the ordered sums (one order on every
 // machine) and the rare grain that moved more than wrap_small handles, from L1.
-DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt, double shear_rate,
-                                std::size_t begin, std::size_t end, const SecondKick* before) {
+void sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt, double shear_rate, std::size_t begin,
+                           std::size_t end, DriftSums& sums, const SecondKick* before) {
   const KickDriftArrays a = arrays(p);
   const double inv_m = 1.0 / p.mass;
   constexpr std::size_t kChunk = 1024;
-  DriftSums s;
+  DriftSums s = sums;  // in registers (through the reference, every row would store and reload them)
   for (std::size_t c = begin; c < end; c += kChunk) {
     const std::size_t c_end = std::min(end, c + kChunk);
     if (before)
@@ -129,7 +129,7 @@ DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& b, double dt
       if (!(a.y[i] >= 0.0 && a.y[i] < b.length && a.x[i] >= 0.0 && a.x[i] < b.length)) b.wrap(a.x[i], a.y[i]);
     }
   }
-  return s;
+  sums = s;
 }
 
 }  // namespace granular

@@ -25,8 +25,10 @@ struct DriftSums {
 struct SecondKick {
   double half_dt, shear_rate;
 };
-DriftSums sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,
-                                std::size_t begin, std::size_t end, const SecondKick* before = nullptr);
+// The sums of the rows are added to `sums` in row order (one pass over [0, N) or consecutive
+// pieces of it give the same bits).
+void sllod_kick_drift_rows(Particles& p, const LeesEdwardsBox& sheared_box, double dt, double shear_rate,
+                           std::size_t begin, std::size_t end, DriftSums& sums, const SecondKick* before = nullptr);
 
 // Second half kick of the rows [begin, end). The SLLOD term couples u_x to u_y: here with the
 // updated y velocity (time-symmetric splitting; the first half kick uses the one at the start

@@ -1,6 +1,7 @@
 #include "sim/neighbor/neighbor_list.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -72,7 +73,14 @@ void NeighborList::restore(const Saved& s) {
   index_owners();
 }
 
+// Unique across all lists, so that a cache keyed by it never mistakes one list for another.
+std::uint64_t NeighborList::next_layout_version() {
+  static std::atomic<std::uint64_t> counter{0};
+  return ++counter;
+}
+
 void NeighborList::index_owners() {
+  layout_version_ = next_layout_version();
   owner_.resize(partner_.size());
   for (std::size_t i = 0; i + 1 < start_.size(); ++i)
     std::fill(owner_.begin() + start_[i], owner_.begin() + start_[i + 1], static_cast<std::int32_t>(i));
@@ -92,6 +100,7 @@ void NeighborList::import_history(const std::vector<std::int64_t>& ids, const st
     old_ut_[slot] = ut[c];
   }
   start_.clear();  // force a build, which consumes the imported history
+  layout_version_ = next_layout_version();
   partner_.clear();
   owner_.clear();
   tangential_displacement_.clear();

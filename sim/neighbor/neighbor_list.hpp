@@ -48,6 +48,8 @@ class NeighborList {
   std::vector<double>& tangential_displacement() { return tangential_displacement_; }
   const std::vector<double>& tangential_displacement() const { return tangential_displacement_; }
   std::int64_t builds() const { return builds_; }
+  // Changes whenever the rows or partners change (build, restore, import): for caches of the layout.
+  std::uint64_t layout_version() const { return layout_version_; }
   double skin() const { return skin_; }
 
   // Live contact history as (id_i, id_j, u_t) triples with id_i < id_j, sorted: for files.
@@ -69,9 +71,11 @@ class NeighborList {
 
  private:
   void index_owners();
+  static std::uint64_t next_layout_version();
   double skin_ = 0.2, max_diameter_ = 1.0;
   double strain_at_build_ = 0.0;
   std::int64_t builds_ = 0;
+  std::uint64_t layout_version_ = 0;
   std::vector<std::int32_t> start_, partner_, owner_;
   std::vector<double> tangential_displacement_;
   // The list before a build, in the rows before its sort (the history is carried over by rows).

@@ -140,8 +140,9 @@ TEST(FusedKickDrift, MatchesTheSllodUpdateForAnyThreadCount) {
     DriftSums s;
     const std::size_t n = p.size();
     for (int t = 0; t < threads; ++t) {
-      const DriftSums q = sllod_kick_drift_rows(p, box, dt, rate, n * static_cast<std::size_t>(t) / threads,
-                                                n * static_cast<std::size_t>(t + 1) / threads);
+      DriftSums q;
+      sllod_kick_drift_rows(p, box, dt, rate, n * static_cast<std::size_t>(t) / threads,
+                            n * static_cast<std::size_t>(t + 1) / threads, q);
       s.sum_uxuy += q.sum_uxuy;
       s.max_speed2 = std::max(s.max_speed2, q.max_speed2);
     }
