@@ -44,8 +44,9 @@ class PairForces {
 
   // The same computation in parts, for a caller that already runs a team of `threads`
   // (Simulation::sllod_steps keeps one parallel region per stretch of steps): plan() outside or in a
-  // single, then compute_rows(t) on every thread, a barrier, merge_rows(t), and finish()
-  // after the region. Thread t owns the rows [owner_bounds()[t], owner_bounds()[t + 1]),
+  // single, then compute_rows(t) on every thread; merge_rows(t) once the threads before t
+  // have finished theirs (a barrier, or Simulation's per-thread flags), and finish() after
+  // the region. Thread t owns the rows [owner_bounds()[t], owner_bounds()[t + 1]),
   // balanced by pair count; the integrator's passes use the same rows, so a thread's
   // particles stay in its core's cache from one pass to the next.
   void plan(const NeighborList& list, std::size_t n, int threads);

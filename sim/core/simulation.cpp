@@ -42,10 +42,13 @@ double Simulation::displacement_bound() const {
   return valid ? displacement_bound_ : std::numeric_limits<double>::infinity();
 }
 
-// A stretch of steps at one rate is one parallel region: two barriers per step (after the
-// drift, after the force loop), a third on the few steps that measure the displacement since
-// the last build, and one fork and join for the whole stretch (on this 2-core VM a fork and
-// join costs about two barriers). One thread runs the same body without a region (even an
+// A stretch of steps at one rate is one parallel region: one barrier per step (after the
+// drift: the list's criterion needs every thread's largest speed, and the force loop reads the
+// rows at the ends of the other threads' ranges), a second on the few steps that measure the
+// displacement since the last build, and one fork and join for the whole stretch (on this
+// 2-core VM a fork and join costs about two barriers). After its force loop a thread moves
+// the rows that no other thread reads at once; its shared rows wait only for the earlier
+// threads' loops (TeamFlags), as do the sums that the energy books and the SC feedback read. One thread runs the same body without a region (even an
 // if(false) region costs microseconds, which shows at N = 256). Every pass uses the force
 // loop's owner rows, which change only at a rebuild (after the drift): each thread's particles
 // stay in its core's cache, and each second half kick but the last is done in the next step's

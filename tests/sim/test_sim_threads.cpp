@@ -6,6 +6,7 @@
 // is checked against the SLLOD update written out again (paper Eqs. 3-4, MODEL.md section 3).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -262,5 +263,49 @@ TEST(ThreadedStretch, StressFeedbackGivesTheBitsOfSingleStepsWithTheSameThreads)
     }
     EXPECT_NE(rate_single, 1e-2);
     expect_same_state(single, stretched);
+  }
+}
+
+// PairForces::shared_rows: every partner that a thread's loop reads beyond its own rows lies
+// in a shared range of the thread that owns it (those rows move only after the earlier
+// threads' loops; any other row may move as soon as its owner's loop is done). The ranges are
+// sorted, disjoint, inside the owner's rows, and few (the cell rows at the range ends and,
+// for the last thread, the top cell row across the periodic boundary).
+TEST(ThreadedStretch, SharedRowsHoldEveryPartnerReadAcrossThreads) {
+  LeesEdwardsBox box;
+  const Particles p0 = random_moving_state(3000, 0.8, 4245, 0.2, box);
+  SimulationParams sp;
+  Simulation sim(p0, box, sp);
+  const NeighborList& list = sim.neighbors();
+  for (int threads : {2, 3, 5}) {
+    SCOPED_TRACE(std::to_string(threads) + " threads");
+    PairForces forces;
+    forces.plan(list, sim.particles().size(), threads);
+    const auto& bounds = forces.owner_bounds();
+    std::size_t crossing = 0, shared = 0;
+    for (int t = 0; t < threads; ++t) {
+      const auto& ranges = forces.shared_rows(t);
+      if (t == 0) EXPECT_TRUE(ranges.empty());
+      EXPECT_LE(ranges.size(), 3u);
+      for (std::size_t r = 0; r < ranges.size(); ++r) {
+        EXPECT_LT(ranges[r].first, ranges[r].second);
+        EXPECT_GE(ranges[r].first, bounds[static_cast<std::size_t>(t)]);
+        EXPECT_LE(ranges[r].second, bounds[static_cast<std::size_t>(t) + 1]);
+        if (r > 0) EXPECT_GT(ranges[r].first, ranges[r - 1].second);
+        shared += ranges[r].second - ranges[r].first;
+      }
+      for (std::size_t i = bounds[static_cast<std::size_t>(t)]; i < bounds[static_cast<std::size_t>(t) + 1]; ++i)
+        for (auto k = list.start()[i]; k < list.start()[i + 1]; ++k) {
+          const auto j = static_cast<std::size_t>(list.partner()[static_cast<std::size_t>(k)]);
+          if (j < bounds[static_cast<std::size_t>(t) + 1]) continue;
+          ++crossing;
+          const int owner = static_cast<int>(std::upper_bound(bounds.begin(), bounds.end(), j) - bounds.begin()) - 1;
+          const auto& r = forces.shared_rows(owner);
+          const bool inside = std::any_of(r.begin(), r.end(), [j](const auto& x) { return j >= x.first && j < x.second; });
+          EXPECT_TRUE(inside) << "partner " << j << " of row " << i << " (thread " << t << ", owner " << owner << ")";
+        }
+    }
+    EXPECT_GT(crossing, 0u);
+    EXPECT_LT(shared, sim.particles().size() / 2) << "shared rows must be the few at the range ends";
   }
 }
