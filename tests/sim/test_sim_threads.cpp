@@ -285,13 +285,17 @@ TEST(ThreadedStretch, SharedRowsHoldEveryPartnerReadAcrossThreads) {
     std::size_t crossing = 0, shared = 0;
     for (int t = 0; t < threads; ++t) {
       const auto& ranges = forces.shared_rows(t);
-      if (t == 0) EXPECT_TRUE(ranges.empty());
+      if (t == 0) {
+        EXPECT_TRUE(ranges.empty());
+      }
       EXPECT_LE(ranges.size(), 3u);
       for (std::size_t r = 0; r < ranges.size(); ++r) {
         EXPECT_LT(ranges[r].first, ranges[r].second);
         EXPECT_GE(ranges[r].first, bounds[static_cast<std::size_t>(t)]);
         EXPECT_LE(ranges[r].second, bounds[static_cast<std::size_t>(t) + 1]);
-        if (r > 0) EXPECT_GT(ranges[r].first, ranges[r - 1].second);
+        if (r > 0) {
+          EXPECT_GT(ranges[r].first, ranges[r - 1].second);
+        }
         shared += ranges[r].second - ranges[r].first;
       }
       for (std::size_t i = bounds[static_cast<std::size_t>(t)]; i < bounds[static_cast<std::size_t>(t) + 1]; ++i)
