@@ -1,6 +1,6 @@
 // A barrier for the threads of one parallel region (sense-reversing, one atomic counter):
 // on this project's 2-core VM it costs about 0.35 us where `#pragma omp barrier` of libgomp
-// costs 1.5 us, and a threaded SLLOD step has two (Simulation::sllod_steps). A waiting thread
+// costs 1.5 us, and a threaded SLLOD step has one (Simulation::sllod_steps). A waiting thread
 // spins briefly, then yields its core, so a team larger than the machine still progresses.
 // The counter's release-acquire pairs order every write before wait() before every read after.
 #pragma once
