@@ -94,7 +94,6 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
       pass(rows[ut], rows[ut + 1]);
     }
   };
-  auto after_force_loop = [&](std::int64_t step_count, auto&& pass) { in_pass_order(step_count, true, pass); };
   // The first step's first half kick and drift, with the forces of the step before the stretch
   // (the drift does not read the offset; the wrap needs the new one). The drift's sums go to
   // alternate halves of drift_parts_, so that a thread writing the next step's never meets one
@@ -176,7 +175,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     }
     const bool books_after_pass = !feedback && t == 0 && track_energy;
     if (last) {
-      after_force_loop(k + 1, [&](std::size_t b, std::size_t e) { sllod_kick_second_rows(p_, 0.5 * dt, rate_before, b, e); });
+      in_pass_order(k + 1, true, [&](std::size_t b, std::size_t e) { sllod_kick_second_rows(p_, 0.5 * dt, rate_before, b, e); });
       if (books_after_pass) books();
       ++k;
       break;
@@ -189,7 +188,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     DriftSums& next = parts[(static_cast<std::size_t>(k + 1) % 2) * nt + ut];
     next = {};
     const SecondKick kick{0.5 * dt, rate_before};
-    after_force_loop(k + 1, [&](std::size_t b, std::size_t e) { sllod_kick_drift_rows(p_, box, dt, rate, b, e, next, &kick); });
+    in_pass_order(k + 1, true, [&](std::size_t b, std::size_t e) { sllod_kick_drift_rows(p_, box, dt, rate, b, e, next, &kick); });
     if (books_after_pass) books();
     if constexpr (kTeam) barrier->wait(sense);
   }

@@ -11,6 +11,16 @@
 
 namespace granular {
 
+// Spins on `done()` briefly, then yields the core between tries (a team larger than the
+// machine must let the thread it waits for run).
+template <class Done>
+void spin_until(Done&& done) {
+  constexpr int kSpins = 1 << 14;
+  for (int spin = 0; !done(); ++spin) {
+    if (spin >= kSpins) std::this_thread::yield();
+  }
+}
+
 class TeamBarrier {
  public:
   explicit TeamBarrier(int threads) : threads_(threads) {}
@@ -22,13 +32,10 @@ class TeamBarrier {
       released_.store(sense, std::memory_order_release);
       return;
     }
-    for (int spin = 0; released_.load(std::memory_order_acquire) != sense; ++spin) {
-      if (spin >= kSpins) std::this_thread::yield();
-    }
+    spin_until([&] { return released_.load(std::memory_order_acquire) == sense; });
   }
 
  private:
-  static constexpr int kSpins = 1 << 14;
   alignas(64) std::atomic<int> arrived_{0};
   alignas(64) std::atomic<bool> released_{false};
   int threads_;
@@ -43,13 +50,10 @@ class TeamFlags {
   void publish(int t, std::int64_t value) { flags_[static_cast<std::size_t>(t)].v.store(value, std::memory_order_release); }
   void wait_for(int t, std::int64_t value) const {
     const auto& f = flags_[static_cast<std::size_t>(t)].v;
-    for (int spin = 0; f.load(std::memory_order_acquire) < value; ++spin) {
-      if (spin >= kSpins) std::this_thread::yield();
-    }
+    spin_until([&] { return f.load(std::memory_order_acquire) >= value; });
   }
 
  private:
-  static constexpr int kSpins = 1 << 14;
   struct alignas(64) Flag {
     std::atomic<std::int64_t> v{0};
   };

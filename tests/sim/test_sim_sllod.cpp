@@ -137,7 +137,7 @@ TEST(Sllod, StressFeedbackInStretchesGivesTheBitsOfSingleSteps) {
   SimulationParams sp;
   sp.contact.mu = 0.5;
   sp.skin = 0.05;  // rebuilds within the stretches
-  const double dt = sp.dt, V = box.area();
+  const double dt = sp.dt;
   Simulation::StressFeedback law;
   law.target_stress = 2e-3;
   law.Q = 0.5;  // strong feedback: the rate moves by a large factor within the run
@@ -149,8 +149,7 @@ TEST(Sllod, StressFeedbackInStretchesGivesTheBitsOfSingleSteps) {
     std::vector<double> rates;
     for (int count : {1, 40, 64, 23}) {
       for (int k = 0; k < count; ++k) {
-        single.sllod_step(rate_single, k + 1 == count);
-        rate_single += dt * (law.target_stress - (-single.last_sums().virial_xy / V)) / law.Q;
+        rate_single = step_then_feedback(single, rate_single, law, k + 1 == count);
         rates.push_back(rate_single);
       }
       EXPECT_EQ(runs.sllod_steps(rate_runs, count, true, law), count);
@@ -169,8 +168,7 @@ TEST(Sllod, StressFeedbackInStretchesGivesTheBitsOfSingleSteps) {
     to_strain.strain_span = 20.5 * dt * rate_single;  // about 20 steps at the current rate
     std::int64_t steps_single = 0;
     while (single.strain - to_strain.strain_from < to_strain.strain_span) {
-      single.sllod_step(rate_single, false);
-      rate_single += dt * (law.target_stress - (-single.last_sums().virial_xy / V)) / law.Q;
+      rate_single = step_then_feedback(single, rate_single, law, false);
       ++steps_single;
     }
     const std::int64_t done = runs.sllod_steps(rate_runs, 1000, true, to_strain);

@@ -235,7 +235,7 @@ TEST(ThreadedStretch, GivesTheBitsOfSingleStepsWithTheSameThreads) {
 }
 
 // The stress-control feedback inside a threaded stretch: every thread updates its rate from
-// the same sums after the force loop's barrier (no serial part); the same bits as threaded
+// the same sums once every thread has published its loop's end (no serial part); the same bits as threaded
 // single steps with the rate updated between them, at 2 and 3 threads (in the TSan set).
 TEST(ThreadedStretch, StressFeedbackGivesTheBitsOfSingleStepsWithTheSameThreads) {
   LeesEdwardsBox box;
@@ -246,7 +246,6 @@ TEST(ThreadedStretch, StressFeedbackGivesTheBitsOfSingleStepsWithTheSameThreads)
   Simulation::StressFeedback law;
   law.target_stress = 1e-3;
   law.Q = 0.5;
-  const double V = box.area();
   for (int threads : {2, 3}) {
     SCOPED_TRACE(std::to_string(threads) + " threads");
     sp.threads = threads;
@@ -254,8 +253,7 @@ TEST(ThreadedStretch, StressFeedbackGivesTheBitsOfSingleStepsWithTheSameThreads)
     double rate_single = 1e-2, rate_stretched = 1e-2;
     for (int chunk : {1, 49, 64}) {
       for (int k = 0; k < chunk; ++k) {
-        single.sllod_step(rate_single, k + 1 == chunk);
-        rate_single += sp.dt * (law.target_stress - (-single.last_sums().virial_xy / V)) / law.Q;
+        rate_single = step_then_feedback(single, rate_single, law, k + 1 == chunk);
       }
       stretched.sllod_steps(rate_stretched, chunk, true, law);
       rate_stretched = stretched.next_shear_rate();
