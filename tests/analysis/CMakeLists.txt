@@ -7,7 +7,7 @@ add_executable(test_analysis
   test_liquid_collapse.cpp
   test_low_shear.cpp
   test_run_fit.cpp)
-target_link_libraries(test_analysis granular_analysis granular_h5md GTest::gtest_main)
+target_link_libraries(test_analysis granular_analysis granular_h5md granular_test_main)
 gtest_discover_tests(test_analysis PROPERTIES LABELS "unit;analysis")
 
 # gtest_discover_tests keeps only the first item of a LABELS list (CMake 3.25): label the directory.

@@ -4,7 +4,7 @@
 # only its first item with CMake 3.25).
 set_property(DIRECTORY PROPERTY LABELS unit farm)
 add_executable(farm_unit_tests plan_test.cpp cost_test.cpp manifest_test.cpp ledger_test.cpp)
-target_link_libraries(farm_unit_tests PRIVATE granular_farm GTest::gtest_main)
+target_link_libraries(farm_unit_tests PRIVATE granular_farm granular_test_main)
 target_compile_definitions(farm_unit_tests PRIVATE FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 gtest_discover_tests(farm_unit_tests PROPERTIES LABELS "farm")
 
@@ -13,7 +13,7 @@ set(farm_exe granular)
 find_program(FARM_MPIRUN NAMES mpirun mpiexec)
 add_executable(farm_sweep_tests sweep_test.cpp)
 add_dependencies(farm_sweep_tests ${farm_exe})
-target_link_libraries(farm_sweep_tests PRIVATE granular_farm GTest::gtest_main)
+target_link_libraries(farm_sweep_tests PRIVATE granular_farm granular_test_main)
 target_compile_definitions(farm_sweep_tests PRIVATE
   FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" FARM_GRANULAR_EXE="$<TARGET_FILE:${farm_exe}>"
   FARM_MPIRUN="$<$<BOOL:${GRANULAR_FARM_HAVE_MPI}>:${FARM_MPIRUN}>")

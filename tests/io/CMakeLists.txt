@@ -1,9 +1,9 @@
 add_executable(test_io test_h5md_roundtrip.cpp test_h5_claims.cpp)
-target_link_libraries(test_io granular_h5md GTest::gtest_main)
+target_link_libraries(test_io granular_h5md granular_test_main)
 gtest_discover_tests(test_io PROPERTIES LABELS "unit;io")
 
 add_executable(test_restart test_restart.cpp)
-target_link_libraries(test_restart granular_sim GTest::gtest_main)
+target_link_libraries(test_restart granular_sim granular_test_main)
 gtest_discover_tests(test_restart PROPERTIES LABELS "io;physics")
 
 # Other tools read our files (Debian python3-h5py, python3-ase, hdf5-tools, lammps).

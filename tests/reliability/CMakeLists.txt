@@ -11,7 +11,7 @@ target_link_libraries(reliability_support PUBLIC granular_h5md GTest::gtest)
 
 function(reliability_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE reliability_support granular_sim GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE reliability_support granular_sim granular_test_main)
   add_dependencies(${name} granular)
   target_compile_definitions(${name} PRIVATE GRANULAR_EXE="$<TARGET_FILE:granular>"
                              RELIABILITY_WORK_DIR="${RELIABILITY_WORK_DIR}")

@@ -4,12 +4,12 @@ endif()
 
 # CPU side: momenta, boundary images, snapshot reading (no OpenGL).
 add_executable(test_render_physics test_render_physics.cpp)
-target_link_libraries(test_render_physics granular_render GTest::gtest_main)
+target_link_libraries(test_render_physics granular_render granular_test_main)
 gtest_discover_tests(test_render_physics)
 
 # Pixels, golden image and both backends (OSMesa and EGL surfaceless, llvmpipe).
 add_executable(test_render_pixels test_render_pixels.cpp test_render_golden.cpp)
-target_link_libraries(test_render_pixels granular_render GTest::gtest_main)
+target_link_libraries(test_render_pixels granular_render granular_test_main)
 target_compile_definitions(test_render_pixels PRIVATE
   GRANULAR_RENDER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(test_render_pixels)
@@ -17,7 +17,7 @@ gtest_discover_tests(test_render_pixels)
 # The `granular render` subcommand itself (cli/cmd_render.cpp): errors, --all, --panel.
 add_executable(test_render_cli test_render_cli.cpp ${CMAKE_SOURCE_DIR}/cli/cmd_render.cpp)
 target_include_directories(test_render_cli PRIVATE ${CMAKE_SOURCE_DIR}/cli)
-target_link_libraries(test_render_cli granular_render CLI11::CLI11 GTest::gtest_main)
+target_link_libraries(test_render_cli granular_render CLI11::CLI11 granular_test_main)
 gtest_discover_tests(test_render_cli)
 
 # Labels "unit;render". gtest_discover_tests(... PROPERTIES LABELS "unit;render") keeps only
