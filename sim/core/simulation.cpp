@@ -255,17 +255,35 @@ std::int64_t Simulation::run_stretch(double rate, std::int64_t count, bool obser
 }
 
 void Simulation::refresh_forces(double rate, bool observe) {
-  maybe_rebuild();
+  // The positions are those the bound was last carried to (a step or an affine strain), or,
+  // with no bound, measured: either way the list is rebuilt exactly when the criterion asks.
+  const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(p_.size());
+  const double bound = displacement_bound();
+  if (!std::isfinite(bound) || criterion.due(bound * bound, strain)) {
+    const double exact2 = list_.max_displacement2(p_, box_, strain, 0, p_.size());
+    if (criterion.due(exact2, strain))
+      rebuild();
+    else
+      set_bound(std::sqrt(exact2));
+  }
   ForceRequest req{rate, params_.dt, false, observe};
   sums_ = forces_.compute(p_, list_, box_, params_.contact, req, params_.threads);
 }
 
+// The bound on max|D| (neighbor_list.cpp) goes along: the map x += d_gamma y moves D by
+// d_gamma D_y (the affine part d_gamma (y - y(0)) of the new strain is taken out, and across
+// the boundary in y the new offset makes up the difference), so |D| grows by at most
+// |d_gamma| |D|; 8 ulps of L cover the rounding, as in the SLLOD step.
 void Simulation::affine_strain(double d_gamma) {
+  const double bound = displacement_bound();
   for (std::size_t i = 0; i < p_.size(); ++i) p_.x[i] += d_gamma * p_.y[i];
   box_.shear_by(d_gamma);
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.y[i]);
   strain += d_gamma;
-  positions_moved();
+  if (std::isfinite(bound))
+    set_bound(bound * (1.0 + std::fabs(d_gamma)) + 8.0 * std::numeric_limits<double>::epsilon() * (box_.length + 1.0));
+  else
+    positions_moved();
 }
 
 void Simulation::check_stability() const {

@@ -47,11 +47,13 @@ class Simulation {
   std::int64_t sllod_steps(double shear_rate, std::int64_t count, bool observe_last, const StressFeedback& feedback);
   double next_shear_rate() const { return next_rate_; }
   // Recomputes forces at the current positions without touching the contact history
-  // (used after a restart or an affine strain step).
+  // (used after a restart or an affine strain step); rebuilds the list first if the skin
+  // criterion asks for it, judged from the displacement bound where that is valid.
   void refresh_forces(double shear_rate, bool observe);
   // Forces a neighbour-list build (sorts particles); done at every checkpoint.
   void rebuild();
-  // Affine strain step x += d_gamma y and offset += d_gamma L (quasi-static shear).
+  // Affine strain step x += d_gamma y and offset += d_gamma L (quasi-static shear); the
+  // displacement bound stays valid (grown by the step).
   void affine_strain(double d_gamma);
 
   Particles& particles() { return p_; }

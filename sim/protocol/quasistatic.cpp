@@ -49,7 +49,9 @@ int run_quasistatic(RunDriver& d) {
       rs.start(sim.params().dt);
       relaxing = true;
     }
-    const ContactSums sums = relax_step(sim, method, rs);
+    // Only the relaxation of a strain step that is recorded gathers the observables.
+    const bool recorded = (k + 1) % every == 0 || k + 1 == total;
+    const ContactSums sums = relax_step(sim, method, rs, recorded);
     const bool done = relaxed(sim.particles(), method, rs, p.energy_threshold);
     if (done || rs.steps >= p.relax_max_steps) {
       if (!done) ++unconverged;
@@ -57,7 +59,7 @@ int run_quasistatic(RunDriver& d) {
       relax_max = std::max(relax_max, rs.steps);
       relaxing = false;
       ++k;
-      if (k % every == 0 || k == total) {
+      if (recorded) {
         sim.check_stability();
         d.record(measure_relaxed(sim, sums));
       }

@@ -9,7 +9,7 @@ namespace {
 constexpr std::int64_t kNmin = 5;
 constexpr double kFinc = 1.1, kFdec = 0.5, kAlpha0 = 0.1, kFalpha = 0.99, kDtMaxFactor = 10.0;
 
-ContactSums fire_step(Simulation& sim, RelaxState& s) {
+ContactSums fire_step(Simulation& sim, RelaxState& s, bool observe) {
   Particles& p = sim.particles();
   const std::size_t n = p.size();
   const double dt0 = sim.params().dt;
@@ -52,7 +52,7 @@ ContactSums fire_step(Simulation& sim, RelaxState& s) {
   }
   sim.maybe_rebuild();
   // The tangential springs keep integrating over the FIRE step (friction acts while relaxing).
-  ForceRequest req{0.0, dt, true, true};
+  ForceRequest req{0.0, dt, true, observe};
   const ContactSums sums =
       sim.pair_forces().compute(p, sim.neighbors(), sim.box(), sim.params().contact, req, sim.params().threads);
   ++sim.step;
@@ -87,10 +87,10 @@ void RelaxState::load(const std::map<std::string, double>& in) {
   fire_downhill = static_cast<std::int64_t>(get("fire_downhill", 0));
 }
 
-ContactSums relax_step(Simulation& sim, RelaxMethod method, RelaxState& state) {
+ContactSums relax_step(Simulation& sim, RelaxMethod method, RelaxState& state, bool observe) {
   ++state.steps;
-  if (method == RelaxMethod::fire) return fire_step(sim, state);
-  sim.sllod_step(0.0, true);
+  if (method == RelaxMethod::fire) return fire_step(sim, state, observe);
+  sim.sllod_step(0.0, observe);
   return sim.last_sums();
 }
 

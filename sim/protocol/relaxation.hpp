@@ -30,9 +30,10 @@ struct RelaxState {
   void load(const std::map<std::string, double>& in);
 };
 
-// One relaxation step. Observes the contact sums (returned) so the observables of the final,
-// relaxed state need no extra force evaluation.
-ContactSums relax_step(Simulation& sim, RelaxMethod method, RelaxState& state);
+// One relaxation step. With observe, the contact sums (returned) hold the observables, so
+// those of the final, relaxed state need no extra force evaluation; without, only the forces
+// are computed (the steps of relaxations that are not recorded).
+ContactSums relax_step(Simulation& sim, RelaxMethod method, RelaxState& state, bool observe = true);
 
 // (sum m u^2/2 + I omega^2/2) / N: the paper's kinetic energy per particle, rotations included.
 double kinetic_energy_per_particle(const Particles& p);

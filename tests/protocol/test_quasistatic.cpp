@@ -71,5 +71,28 @@ TEST(Quasistatic, BelowJammingStressUnderThreshold) {
   for (double rate : r.series("shear_rate").value) EXPECT_EQ(rate, 0.0);
 }
 
+// Only the relaxations of recorded strain steps gather the observables: every recorded row,
+// the last strain step's included, must carry those of its relaxed state (a row left
+// unobserved would read P = 0 and Z = 0), and the rows fall where series_interval puts them.
+TEST(Quasistatic, EveryRecordedRowHoldsTheObservables) {
+  for (const std::string relax : {"damped", "fire"}) {
+    SCOPED_TRACE(relax);
+    RunConfig c = qs_config(0.87, 2e-4, 0.01, 0.0, relax);
+    c.output.series_interval = 7;
+    const std::string path = test::temp_path("qs_rows_" + relax + ".h5");
+    ASSERT_EQ(test::run_config(c, path), 0);
+    h5md::Reader r(path);
+    const auto P = r.series("pressure").value;
+    const auto Z = r.series("coordination_number").value;
+    const auto g = r.series("strain").value;
+    ASSERT_EQ(g.size(), 9u);  // the start, strain steps 7, 14, ..., 49 and the last, 50
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      EXPECT_NEAR(g[k], 2e-4 * double(k + 1 < g.size() ? 7 * k : 50), 1e-12) << "row " << k;
+      EXPECT_GT(P[k], 1e-4) << "row " << k;  // jammed: far above the S_th scale
+      EXPECT_GT(Z[k], 3.0) << "row " << k;   // frictionless jammed packings have Z near 4
+    }
+  }
+}
+
 }  // namespace
 }  // namespace granular

@@ -1,6 +1,8 @@
 // The check that two simulations hold the same state bit for bit: memory order, positions,
 // velocities, forces, energy books, the sums of the last step, strain, box, step and the
-// displacement bound (for runs that must not differ by a single ulp).
+// displacement bound (for runs that must not differ by a single ulp; without `bound`, runs that
+// reach the same state with bounds of their own, e.g. one that measured D where the other
+// carried its bound).
 #pragma once
 #include <gtest/gtest.h>
 
@@ -8,7 +10,7 @@
 
 namespace granular::testing {
 
-inline void expect_same_state(const Simulation& a, const Simulation& b) {
+inline void expect_same_state(const Simulation& a, const Simulation& b, bool bound = true) {
   const Particles &p = a.particles(), &q = b.particles();
   EXPECT_EQ(p.id, q.id);
   EXPECT_EQ(p.x, q.x);
@@ -25,7 +27,8 @@ inline void expect_same_state(const Simulation& a, const Simulation& b) {
   EXPECT_EQ(a.strain, b.strain);
   EXPECT_EQ(a.box().offset, b.box().offset);
   EXPECT_EQ(a.step, b.step);
-  EXPECT_EQ(a.displacement_bound(), b.displacement_bound());
+  if (bound) EXPECT_EQ(a.displacement_bound(), b.displacement_bound());
+  EXPECT_EQ(a.neighbors().tangential_displacement(), b.neighbors().tangential_displacement());
 }
 
 // One SLLOD step at `rate`, then the SC update the protocol made between single steps before

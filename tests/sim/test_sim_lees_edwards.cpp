@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "same_state.hpp"
 #include "sim_fixtures.hpp"
 
 using namespace granular;
@@ -233,9 +234,46 @@ TEST(NeighborListUnderShear, DisplacementBoundHoldsAtEveryStep) {
       }
       EXPECT_GT(sim.neighbors().builds(), 2);
       EXPECT_GT(measured_free, 300);  // the bound leaves most steps without a measurement
-      sim.affine_strain(0.001);       // moved outside sllod_step: no bound until measured again
+      // An affine strain step carries the bound along (grown by the step), still above D.
+      sim.affine_strain(0.001);
+      const Particles& q = sim.particles();
+      ASSERT_TRUE(std::isfinite(sim.displacement_bound()));
+      EXPECT_GE(sim.displacement_bound(),
+                std::sqrt(sim.neighbors().max_displacement2(q, sim.box(), sim.strain, 0, q.size())));
+      sim.positions_moved();  // moved some other way: no bound until measured again
       EXPECT_TRUE(std::isinf(sim.displacement_bound()));
     }
+  }
+}
+
+TEST(NeighborListUnderShear, AffineStepsCarryTheBoundAndRebuildWhenAMeasurementWould) {
+  // Quasi-static shear: affine strain steps, each followed by new forces and a few steps at
+  // rate 0. The bound carried through the affine steps must stay above D measured from the
+  // positions, across the periodic boundary and rebuilds; and trusting it must rebuild at the
+  // same steps as measuring D every time (reference: positions_moved() before each refresh),
+  // which gives the same bits.
+  for (double d_gamma : {2e-3, -3e-3}) {
+    SCOPED_TRACE("d_gamma " + std::to_string(d_gamma));
+    LeesEdwardsBox box;
+    const Particles p = random_moving_state(500, 0.84, 23, 0.05, box);
+    SimulationParams sp;
+    sp.contact.mu = 0.5;
+    Simulation carried(p, box, sp), measured(p, box, sp);
+    for (int k = 0; k < 150; ++k) {
+      carried.affine_strain(d_gamma);
+      measured.affine_strain(d_gamma);
+      const Particles& q = carried.particles();
+      const double exact = std::sqrt(carried.neighbors().max_displacement2(q, carried.box(), carried.strain, 0, q.size()));
+      ASSERT_GE(carried.displacement_bound(), exact) << "strain step " << k;
+      carried.refresh_forces(0.0, false);
+      measured.positions_moved();
+      measured.refresh_forces(0.0, false);
+      ASSERT_EQ(carried.neighbors().builds(), measured.neighbors().builds()) << "strain step " << k;
+      carried.sllod_steps(0.0, 3, false);
+      measured.sllod_steps(0.0, 3, false);
+    }
+    EXPECT_GT(carried.neighbors().builds(), 3);  // the affine steps alone outgrow the skin
+    granular::testing::expect_same_state(carried, measured, false);  // (their bounds differ)
   }
 }
 
