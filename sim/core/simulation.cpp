@@ -24,13 +24,28 @@ Simulation::Simulation(Particles particles, LeesEdwardsBox box, SimulationParams
   set_bound(0.0);
 }
 
-void Simulation::maybe_rebuild() {
-  if (list_.needs_rebuild(p_, box_, strain)) {
-    rebuild();
-  } else {
-    positions_moved();
-  }
+namespace {
+// What rounding may add to max|D| when positions are updated: 8 ulps of L (the SLLOD step and
+// the affine strain step both add it to their bound).
+double position_rounding(const LeesEdwardsBox& box) {
+  return 8.0 * std::numeric_limits<double>::epsilon() * (box.length + 1.0);
 }
+}  // namespace
+
+// The skin criterion, judged from the displacement bound where trust_bound and the bound is
+// valid, else from D measured at the positions (which then becomes the bound).
+void Simulation::rebuild_if_due(bool trust_bound) {
+  const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(p_.size());
+  const double bound = trust_bound ? displacement_bound() : std::numeric_limits<double>::infinity();
+  if (std::isfinite(bound) && !criterion.due(bound * bound, strain)) return;
+  const double exact2 = list_.max_displacement2(p_, box_, strain, 0, p_.size());
+  if (criterion.due(exact2, strain))
+    rebuild();
+  else
+    set_bound(std::sqrt(exact2));
+}
+
+void Simulation::maybe_rebuild() { rebuild_if_due(false); }
 
 void Simulation::rebuild() {
   list_.build(p_, box_, strain);
@@ -127,7 +142,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     if (bound_before < bound) {
       const double speed = std::sqrt(max_speed2), abs_rate = std::fabs(rate);
       bound = bound_before + dt * speed * (1.0 + 0.5 * dt * abs_rate) + dt * abs_rate * bound_before +
-              8.0 * std::numeric_limits<double>::epsilon() * (box.length + 1.0);
+              position_rounding(box);
     }
     if (criterion.due(bound * bound, strain_now)) {
       exact_parts_[ut] = list_.max_displacement2(p_, box, strain_now, rows[ut], rows[ut + 1]);
@@ -255,17 +270,9 @@ std::int64_t Simulation::run_stretch(double rate, std::int64_t count, bool obser
 }
 
 void Simulation::refresh_forces(double rate, bool observe) {
-  // The positions are those the bound was last carried to (a step or an affine strain), or,
-  // with no bound, measured: either way the list is rebuilt exactly when the criterion asks.
-  const NeighborList::RebuildCriterion criterion = list_.rebuild_criterion(p_.size());
-  const double bound = displacement_bound();
-  if (!std::isfinite(bound) || criterion.due(bound * bound, strain)) {
-    const double exact2 = list_.max_displacement2(p_, box_, strain, 0, p_.size());
-    if (criterion.due(exact2, strain))
-      rebuild();
-    else
-      set_bound(std::sqrt(exact2));
-  }
+  // The positions are those the bound was last carried to (a step, an affine strain or a
+  // measurement): the list is rebuilt exactly when a measurement would rebuild it.
+  rebuild_if_due(true);
   ForceRequest req{rate, params_.dt, false, observe};
   sums_ = forces_.compute(p_, list_, box_, params_.contact, req, params_.threads);
 }
@@ -281,7 +288,7 @@ void Simulation::affine_strain(double d_gamma) {
   for (std::size_t i = 0; i < p_.size(); ++i) box_.wrap(p_.x[i], p_.y[i]);
   strain += d_gamma;
   if (std::isfinite(bound))
-    set_bound(bound * (1.0 + std::fabs(d_gamma)) + 8.0 * std::numeric_limits<double>::epsilon() * (box_.length + 1.0));
+    set_bound(bound * (1.0 + std::fabs(d_gamma)) + position_rounding(box_));
   else
     positions_moved();
 }

@@ -83,8 +83,9 @@ class Simulation {
   // Checks the state for NaN or overlaps beyond a diameter; throws naming step and particle.
   void check_stability() const;
 
-  // Rebuilds the list if the skin criterion, measured from the positions, asks for it. Code
-  // that moves particles other than through sllod_step calls this or positions_moved().
+  // Rebuilds the list if the skin criterion, measured from the positions, asks for it (the
+  // measured displacement becomes the bound). Code that moves particles other than through
+  // sllod_step or affine_strain calls this or positions_moved().
   void maybe_rebuild();
   // Drops the bound on the displacement since the last build that sllod_step carries from step
   // to step: its next step measures the displacement from the positions.
@@ -96,6 +97,7 @@ class Simulation {
   std::int64_t displacement_measurements() const { return displacement_measurements_; }
 
  private:
+  void rebuild_if_due(bool trust_bound);
   void set_bound(double bound) {
     displacement_bound_ = bound;
     bound_step_ = step;

@@ -32,11 +32,6 @@ double NeighborList::max_displacement2(const Particles& p, const LeesEdwardsBox&
   return max2;
 }
 
-bool NeighborList::needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double strain) const {
-  const RebuildCriterion c = rebuild_criterion(p.size());
-  return !c.built || c.due(max_displacement2(p, box, strain, 0, p.size()), strain);
-}
-
 bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const {
   if (!built) return true;
   const double affine = std::fabs(strain - strain_at_build) * (max_diameter + 2.0 * skin);

@@ -21,14 +21,13 @@ class NeighborList {
 
   // Sorts the particles by cell, rebuilds the list and carries the contact history over.
   void build(Particles& p, const LeesEdwardsBox& box, double strain);
-  // Verlet criterion extended to shear (see .cpp): true when a pair may have entered contact.
-  bool needs_rebuild(const Particles& p, const LeesEdwardsBox& box, double strain) const;
   // The largest squared non-affine displacement since the last build over rows [begin, end),
   // from the positions (the D of the criterion; the box after its shear to `strain`).
   double max_displacement2(const Particles& p, const LeesEdwardsBox& box, double strain, std::size_t begin,
                            std::size_t end) const;
-  // What that criterion reads, copied: the threads of a parallel step decide from the copy,
-  // since the thread that then rebuilds overwrites the list's own.
+  // The Verlet criterion extended to shear (see .cpp; due: a pair may have entered contact),
+  // with what it reads copied: the threads of a parallel step decide from the copy, since the
+  // thread that then rebuilds overwrites the list's own.
   struct RebuildCriterion {
     bool built = false;
     double strain_at_build = 0, max_diameter = 1, skin = 0.2;
