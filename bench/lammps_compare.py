@@ -161,18 +161,26 @@ def bench_binary(args):
 def scaling(args, work):
     rows = []
     print(f"N-scaling, 1 thread / 1 rank, phi={args.phi} mu={args.mu} rate={args.rate}, "
-          f"{args.particle_steps:.3g} particle-steps per run, medians of {args.repeats}", flush=True)
+          f"{args.particle_steps:.3g} particle-steps per run, medians of {args.repeats} rounds over all N", flush=True)
     print(f"{'N':>8} {'steps':>6} {'granular ps/s':>14} {'ns/ps':>7} {'rel.':>6} {'LAMMPS ps/s':>12} {'ratio':>6} {'bytes/particle':>15}")
+    # Each round runs every N (both codes) once, so that a drift of the host over the minutes of
+    # the measurement reaches every N alike instead of the N measured while it lasted.
+    cases = []
     for n in args.scaling:
         init, data = initial_state(args, work, n)
         steps = max(100, int(round(args.particle_steps / n)))
-        extra = [f"system.initial={init}", f"protocol.steps={steps}"]
-        ours, theirs = [], []
-        for _ in range(args.repeats):
-            ours.append(granular_run(args.granular, work, args, extra, 1, os.path.join(work, "run.h5")))
-            theirs.append(lammps_run(work, data, args, 1, steps))
+        cases.append({"n": n, "init": init, "data": data, "steps": steps, "ours": [], "theirs": []})
+    for _ in range(args.repeats):
+        for c in cases:
+            write_config(work, args, c["n"])  # bench.toml names N
+            extra = [f"system.initial={c['init']}", f"protocol.steps={c['steps']}"]
+            c["ours"].append(granular_run(args.granular, work, args, extra, 1, os.path.join(work, "run.h5")))
+            c["theirs"].append(lammps_run(work, c["data"], args, 1, c["steps"]))
+    for c in cases:
+        n, steps, ours, theirs = c["n"], c["steps"], c["ours"], c["theirs"]
         g, l = statistics.median(ours), statistics.median(theirs)
-        mem = granular_bench(bench_binary(args), work, init, 200,
+        write_config(work, args, n)
+        mem = granular_bench(bench_binary(args), work, c["init"], 200,
                              sets=["protocol.shear_rate=1e-2"])["bytes_per_particle"]["total"]  # with rebuilds, as --memory
         rows.append({"N": n, "steps": steps, "granular": g, "lammps": l, "ratio": g / l, "bytes_per_particle": mem,
                      "granular_all": ours, "lammps_all": theirs})
