@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   const std::int64_t series = config.output.series_interval;
   std::vector<double> speeds;
   std::size_t state_bytes = 0, list_bytes = 0, scratch_bytes = 0, pairs = 0;
-  std::int64_t builds = 0, measurements = 0;
+  std::int64_t builds = 0, measurements = 0, sweeps = 0;
   for (int r = 0; r < std::max(1, repeats); ++r) {
     granular::Simulation sim = initial;
     sim.params().threads = threads;
@@ -58,6 +58,7 @@ int main(int argc, char** argv) {
     pairs = sim.neighbors().pair_count();
     builds = sim.neighbors().builds() - builds0;
     measurements = sim.displacement_measurements() - measurements0;
+    sweeps = sim.two_step_sweeps();
   }
   std::vector<double> sorted = speeds;
   std::sort(sorted.begin(), sorted.end());
@@ -66,9 +67,9 @@ int main(int argc, char** argv) {
               n, steps, threads, sorted[sorted.size() / 2]);
   for (std::size_t k = 0; k < speeds.size(); ++k) std::printf("%s%.6e", k ? ", " : "", speeds[k]);
   std::printf("], \"bytes_per_particle\": {\"state\": %.1f, \"neighbour_and_history\": %.1f, \"force_scratch\": %.1f, "
-              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld, \"displacement_measurements\": %lld}\n",
+              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld, \"displacement_measurements\": %lld, \"two_step_sweeps\": %lld}\n",
               double(state_bytes) / n, double(list_bytes) / n, double(scratch_bytes) / n,
               double(state_bytes + list_bytes + scratch_bytes) / n, double(pairs) / n, static_cast<long long>(builds),
-              static_cast<long long>(measurements));
+              static_cast<long long>(measurements), static_cast<long long>(sweeps));
   return 0;
 }

@@ -1,5 +1,7 @@
 #include "sim/contact/contact_block.hpp"
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace granular {
@@ -15,8 +17,11 @@ namespace granular {
 // vectorising the loop.
 // Without kObserve the rows that only observables read (kVyx, kVxx, kVyy, kElastic) are left
 // unwritten: four stores and their products per slot fewer on the steps between observations.
+// Returns the largest |F|^2 of a contact in the block: a maximum over the bit patterns as
+// integers, which order non-negative doubles as their values do and which GCC 12
+// vectorises (a maximum of doubles it does not, without -ffinite-math-only).
 template <bool kUpdateHistory, bool kObserve>
-[[gnu::always_inline]] inline void evaluate_slots(std::size_t k0, std::size_t count, const SlotInputs& in,
+[[gnu::always_inline]] inline double evaluate_slots(std::size_t k0, std::size_t count, const SlotInputs& in,
                                                    double* __restrict out) {
   const std::int32_t* __restrict owner = in.owner + k0;
   const std::int32_t* __restrict partner = in.partner + k0;
@@ -43,6 +48,7 @@ template <bool kUpdateHistory, bool kObserve>
   const double kn = in.kn, kt = in.kt, eta_n = in.eta_n, eta_t = in.eta_t, mu = in.mu, rate = in.rate, dt = in.dt;
   const bool clipped = in.clipped;
   constexpr bool update_history = kUpdateHistory;
+  std::int64_t max_force2 = 0;
   for (std::size_t m = 0; m < count; ++m) {
     const std::int32_t i = owner[m];  // 32-bit indices: the form the gathers take
     const std::int32_t j = partner[m];
@@ -96,7 +102,10 @@ template <bool kUpdateHistory, bool kObserve>
       o_el[m] = contact ? 0.5 * kn * delta * delta + 0.5 * kt * ut_new * ut_new : 0.0;
     }
     o_contact[m] = contact ? 1.0 : 0.0;
+    const double force2 = contact ? Fx * Fx + Fy * Fy : 0.0;
+    max_force2 = std::max(max_force2, std::bit_cast<std::int64_t>(force2));
   }
+  return std::bit_cast<double>(max_force2);
 }
 
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
@@ -106,17 +115,13 @@ template <bool kUpdateHistory, bool kObserve>
 #endif
 
 GRANULAR_VECTOR_CLONES
-void contact_block(std::size_t k0, std::size_t count, const SlotInputs& in, double* __restrict out) {
+double contact_block(std::size_t k0, std::size_t count, const SlotInputs& in, double* __restrict out) {
   if (in.observe) {
-    if (in.update_history)
-      evaluate_slots<true, true>(k0, count, in, out);
-    else
-      evaluate_slots<false, true>(k0, count, in, out);
-  } else if (in.update_history) {
-    evaluate_slots<true, false>(k0, count, in, out);
-  } else {
-    evaluate_slots<false, false>(k0, count, in, out);
+    if (in.update_history) return evaluate_slots<true, true>(k0, count, in, out);
+    return evaluate_slots<false, true>(k0, count, in, out);
   }
+  if (in.update_history) return evaluate_slots<true, false>(k0, count, in, out);
+  return evaluate_slots<false, false>(k0, count, in, out);
 }
 
 }  // namespace granular

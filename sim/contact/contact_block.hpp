@@ -40,8 +40,9 @@ struct SlotInputs {
 };
 
 // Slots [k0, k0 + count), count <= kSlotBlock, into out (kSlotRows rows of kSlotBlock).
+// Returns the largest |F|^2 of one contact among them (0 without contacts).
 // A plain restrict pointer: GCC 12 does not vectorise stores into the arrays of a struct
 // reached through a reference.
-void contact_block(std::size_t k0, std::size_t count, const SlotInputs& in, double* __restrict out);
+double contact_block(std::size_t k0, std::size_t count, const SlotInputs& in, double* __restrict out);
 
 }  // namespace granular

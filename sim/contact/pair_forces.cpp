@@ -15,16 +15,24 @@ namespace {
 struct LocalSums {
   double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0, elastic = 0, dissipated = 0;
   std::int64_t contacts = 0;
+  double max_force2 = 0;
 };
 
 // Where a force on partner j goes: the arrays (fx, fy, tq) for j < direct_end, else a
-// record in `foreign` (a partner owned by another thread, added after a barrier).
+// record in `foreign` (a partner owned by another thread, added after a barrier), or with no
+// `foreign`, a halo (band 0 of one thread, PairForces::band_loop): `next` for the rows from
+// next_begin (band 1), `top` for those from top_begin (the last band); a halo of r rows
+// holds fx, fy and torque, r values each.
 struct Sink {
   double* fx;
   double* fy;
   double* tq;
   std::size_t direct_end;
   std::vector<ForeignForce>* foreign;
+  double* next = nullptr;
+  std::size_t next_begin = 0, next_rows = 0;
+  double* top = nullptr;
+  std::size_t top_begin = 0, top_rows = 0;
 };
 
 // The loop over owners [begin, end). The contact law is evaluated a block of slots at a time
@@ -58,7 +66,7 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
       if (k == kb_end) {
         kb = k;
         kb_end = std::min(k_last, k + kSlotBlock);
-        contact_block(kb, kb_end - kb, in, &blk.v[0][0]);
+        s.max_force2 = std::max(s.max_force2, contact_block(kb, kb_end - kb, in, &blk.v[0][0]));
         // The block's new u_t in one vector copy (a store per slot in the loop below would not be).
         std::copy(blk.v[kUtNext], blk.v[kUtNext] + (kb_end - kb), ut_slot + kb);
       }
@@ -76,8 +84,15 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
         fx[j] -= Fx;
         fy[j] -= Fy;
         tq[j] -= blk.v[kTj][m];
-      } else if (blk.v[kContact][m] != 0.0) {
-        sink.foreign->push_back({static_cast<std::int32_t>(j), Fx, Fy, blk.v[kTj][m]});
+      } else if (sink.foreign) {
+        if (blk.v[kContact][m] != 0.0) sink.foreign->push_back({static_cast<std::int32_t>(j), Fx, Fy, blk.v[kTj][m]});
+      } else {
+        const bool top = j >= sink.top_begin;
+        const std::size_t rows = top ? sink.top_rows : sink.next_rows;
+        double* h = top ? sink.top + (j - sink.top_begin) : sink.next + (j - sink.next_begin);
+        h[0] -= Fx;
+        h[rows] -= Fy;
+        h[2 * rows] -= blk.v[kTj][m];
       }
       if constexpr (kObserve) {
         if (blk.v[kContact][m] != 0.0) {
@@ -102,6 +117,19 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
   out.elastic_energy = s.elastic;
   out.dissipated = s.dissipated;
   out.contacts = s.contacts;
+  out.max_force2 = s.max_force2;
+}
+
+// Adds the sums of a part (a band, a thread) to those of the parts before it.
+void add_sums(ContactSums& total, const ContactSums& s) {
+  total.virial_xy += s.virial_xy;
+  total.virial_yx += s.virial_yx;
+  total.virial_xx += s.virial_xx;
+  total.virial_yy += s.virial_yy;
+  total.elastic_energy += s.elastic_energy;
+  total.dissipated += s.dissipated;
+  total.contacts += s.contacts;
+  total.max_force2 = std::max(total.max_force2, s.max_force2);
 }
 
 void dispatch(std::size_t begin, std::size_t end, const Particles& p, NeighborList& list, const LeesEdwardsBox& box,
@@ -128,6 +156,7 @@ void PairForces::plan(const NeighborList& list, std::size_t n, int threads) {
   const auto& start = list.start();
   bounds_.assign(static_cast<std::size_t>(threads) + 1, n);
   bounds_[0] = 0;
+  if (threads == 1) plan_bands(list, n);
   if (start.size() != n + 1) {  // no list (yet): equal rows
     for (int k = 1; k < threads; ++k) bounds_[static_cast<std::size_t>(k)] = n * static_cast<std::size_t>(k) / static_cast<std::size_t>(threads);
     shared_.assign(static_cast<std::size_t>(threads), {});
@@ -141,6 +170,89 @@ void PairForces::plan(const NeighborList& list, std::size_t n, int threads) {
         static_cast<std::size_t>(std::lower_bound(start.begin(), start.end() - 1, target) - start.begin());
   }
   find_shared_rows(list, n, threads);
+}
+
+void PairForces::plan_bands(const NeighborList& list, std::size_t n) {
+  if (band_layout_ != 0 && band_layout_ == list.layout_version() && band_n_ == n) return;
+  band_layout_ = list.layout_version();
+  band_n_ = n;
+  const auto& start = list.start();
+  const auto& partner = list.partner();
+  const bool built = start.size() == n + 1;
+  const auto& bands = list.bands();
+  if (built && bands.size() >= 2 && bands.front() == 0 && bands.back() == n)
+    band_ = bands;
+  else
+    band_ = {0, n};
+  const std::size_t nb = band_count(), last = nb - 1;
+  banded_ = nb >= 4;
+  // Every band's partners in it or the next band, band 0's also in the last one (the rows are
+  // sorted by cell row); the most partners of a particle, counted both ways.
+  std::vector<std::int32_t>& count = neighbour_count_;
+  count.assign(n, 0);
+  for (std::size_t b = 0; b < nb && built; ++b) {
+    const std::size_t hi = band_[std::min(b + 2, nb)];
+    for (std::size_t i = band_[b]; i < band_[b + 1]; ++i)
+      for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
+        const auto j = static_cast<std::size_t>(partner[k]);
+        if (!(j >= band_[b] && j < hi) && !(b == 0 && j >= band_[last])) banded_ = false;
+        ++count[i];
+        ++count[j];
+      }
+  }
+  max_neighbours_ = 0;
+  for (auto c : count) max_neighbours_ = std::max(max_neighbours_, static_cast<std::size_t>(c));
+  if (!banded_) band_ = {0, n};
+  halo_next_.assign(banded_ ? 3 * (band_[2] - band_[1]) : 0, 0.0);
+  halo_top_.assign(banded_ ? 3 * (n - band_[band_count() - 1]) : 0, 0.0);
+  band_sums_.assign(2 * band_count(), {});
+}
+
+void PairForces::clear_band(std::size_t b, Particles& p) {
+  const auto lo = static_cast<std::ptrdiff_t>(band_[b]), hi = static_cast<std::ptrdiff_t>(band_[b + 1]);
+  std::fill(p.fx.begin() + lo, p.fx.begin() + hi, 0.0);
+  std::fill(p.fy.begin() + lo, p.fy.begin() + hi, 0.0);
+  std::fill(p.torque.begin() + lo, p.torque.begin() + hi, 0.0);
+  if (!banded_) return;
+  if (b == 1) std::fill(halo_next_.begin(), halo_next_.end(), 0.0);
+  if (b == band_count() - 1) std::fill(halo_top_.begin(), halo_top_.end(), 0.0);
+}
+
+void PairForces::band_loop(std::size_t b, Particles& p, NeighborList& list, const LeesEdwardsBox& box,
+                           const ContactParams& law, const ForceRequest& req, int set) {
+  Sink sink{p.fx.data(), p.fy.data(), p.torque.data(), p.size(), nullptr};
+  if (banded_ && b == 0) {
+    sink.direct_end = band_[1];
+    sink.next = halo_next_.data();
+    sink.next_begin = band_[1];
+    sink.next_rows = band_[2] - band_[1];
+    sink.top = halo_top_.data();
+    sink.top_begin = band_[band_count() - 1];
+    sink.top_rows = p.size() - sink.top_begin;
+  }
+  dispatch(band_[b], band_[b + 1], p, list, box, law, req, sink, band_sums_[static_cast<std::size_t>(set) * band_count() + b],
+           &thread_pairs_[0]);
+}
+
+void PairForces::fold_band(std::size_t b, Particles& p) {
+  if (!banded_ || (b != 1 && b != band_count() - 1)) return;
+  const std::vector<double>& h = b == 1 ? halo_next_ : halo_top_;
+  const std::size_t begin = band_[b], rows = band_[b + 1] - begin;
+  for (std::size_t r = 0; r < rows; ++r) {
+    p.fx[begin + r] += h[r];
+    p.fy[begin + r] += h[rows + r];
+    p.torque[begin + r] += h[2 * rows + r];
+  }
+}
+
+ContactSums PairForces::close_bands(int set) {
+  ContactSums total;
+  const std::size_t nb = band_count(), first = static_cast<std::size_t>(set) * nb;
+  for (std::size_t b = first; b < first + nb; ++b) {
+    add_sums(total, band_sums_[b]);
+  }
+  thread_sums_[0] = total;
+  return total;
 }
 
 // The partners beyond each thread's rows, marked, then gathered into ranges per thread. Rows
@@ -185,6 +297,19 @@ void PairForces::find_shared_rows(const NeighborList& list, std::size_t n, int t
 void PairForces::compute_rows(int thread, Particles& p, NeighborList& list, const LeesEdwardsBox& box,
                               const ContactParams& law, const ForceRequest& req) {
   const auto t = static_cast<std::size_t>(thread);
+  if (bounds_.size() == 2) {  // one thread: band by band
+    std::fill(p.fx.begin(), p.fx.end(), 0.0);
+    std::fill(p.fy.begin(), p.fy.end(), 0.0);
+    std::fill(p.torque.begin(), p.torque.end(), 0.0);
+    std::fill(halo_next_.begin(), halo_next_.end(), 0.0);
+    std::fill(halo_top_.begin(), halo_top_.end(), 0.0);
+    thread_pairs_[0].clear();
+    for (std::size_t band = 0; band < band_count(); ++band) band_loop(band, p, list, box, law, req);
+    fold_band(1, p);
+    fold_band(band_count() - 1, p);
+    close_bands();
+    return;
+  }
   const std::size_t b = bounds_[t], e = bounds_[t + 1];
   std::fill(p.fx.begin() + static_cast<std::ptrdiff_t>(b), p.fx.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
   std::fill(p.fy.begin() + static_cast<std::ptrdiff_t>(b), p.fy.begin() + static_cast<std::ptrdiff_t>(e), 0.0);
@@ -214,15 +339,7 @@ void PairForces::merge_rows(int thread, Particles& p) {
 
 ContactSums PairForces::total() const {
   ContactSums total;
-  for (const ContactSums& s : thread_sums_) {
-    total.virial_xy += s.virial_xy;
-    total.virial_yx += s.virial_yx;
-    total.virial_xx += s.virial_xx;
-    total.virial_yy += s.virial_yy;
-    total.elastic_energy += s.elastic_energy;
-    total.dissipated += s.dissipated;
-    total.contacts += s.contacts;
-  }
+  for (const ContactSums& s : thread_sums_) add_sums(total, s);
   return total;
 }
 
@@ -258,7 +375,9 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
 
 std::size_t PairForces::memory_bytes() const {
   std::size_t bytes = bounds_.capacity() * sizeof(std::size_t) + thread_sums_.capacity() * sizeof(ContactSums) +
-                      (contact_count_.capacity() + contact_pairs_.capacity()) * sizeof(std::int32_t);
+                      (contact_count_.capacity() + contact_pairs_.capacity() + neighbour_count_.capacity()) * sizeof(std::int32_t) +
+                      (halo_next_.capacity() + halo_top_.capacity()) * sizeof(double) +
+                      (band_.capacity()) * sizeof(std::size_t) + band_sums_.capacity() * sizeof(ContactSums);
   for (const auto& v : thread_pairs_) bytes += v.capacity() * sizeof(std::int32_t);
   for (const auto& v : thread_foreign_) bytes += v.capacity() * sizeof(ForeignForce);
   return bytes;

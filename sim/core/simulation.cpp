@@ -10,6 +10,7 @@
 
 #include "sim/core/team_barrier.hpp"
 #include "sim/integrate/sllod.hpp"
+#include "sim/integrate/speed_bound.hpp"
 
 namespace granular {
 
@@ -30,6 +31,24 @@ namespace {
 double position_rounding(const LeesEdwardsBox& box) {
   return 8.0 * std::numeric_limits<double>::epsilon() * (box.length + 1.0);
 }
+
+// The bound on max|D| (neighbor_list.cpp) after a drift with largest speed^2 max_speed2: it
+// moved each grain by dt u plus the streaming dt rate (y + dt u_y / 2), whose part
+// dt rate (y - y(0)) is not affine; 8 ulps of L per step cover the rounding of the positions.
+double advance_bound(double bound, double max_speed2, double dt, double rate, const LeesEdwardsBox& box) {
+  if (!(bound < std::numeric_limits<double>::infinity())) return std::numeric_limits<double>::infinity();
+  const double speed = std::sqrt(max_speed2), abs_rate = std::fabs(rate);
+  return bound + dt * speed * (1.0 + 0.5 * dt * abs_rate) + dt * abs_rate * bound + position_rounding(box);
+}
+
+void add_drift(DriftSums& total, const DriftSums& part) {
+  total.sum_uxuy += part.sum_uxuy;
+  total.max_speed2 = std::max(total.max_speed2, part.max_speed2);
+}
+
+// Two-step sweeps need a few bands between band 0 and the last (whose tasks wait for the
+// end of the sweep) for the state of a band to be reused.
+constexpr std::size_t kSweepBands = 6;
 }  // namespace
 
 // The skin criterion, judged from the displacement bound where trust_bound and the bound is
@@ -103,12 +122,28 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
         forces_.merge_rows(t, p_);
       }
       for (const auto& [b, e] : forces_.shared_rows(t)) pass(b, e);
-    } else {
+    } else {  // one thread: band by band (the bands' sums are added in band order)
       (void)step_count;
       (void)after_loop;
-      pass(rows[ut], rows[ut + 1]);
+      for (std::size_t band = 0; band < forces_.band_count(); ++band) pass(forces_.band_begin(band), forces_.band_end(band));
     }
   };
+  // The first half kick and drift of rows [b, e) in the current box (with the last step's
+  // second half kick first where `kick`); one thread adds each band's sums as a whole, as a
+  // two-step sweep does.
+  auto drift_rows = [&](std::size_t b, std::size_t e, DriftSums& sums, const SecondKick* kick) {
+    if constexpr (kTeam) {
+      sllod_kick_drift_rows(p_, box, dt, rate, b, e, sums, kick);
+    } else {
+      DriftSums part;
+      sllod_kick_drift_rows(p_, box, dt, rate, b, e, part, kick);
+      add_drift(sums, part);
+    }
+  };
+  // One thread: the largest speed of the last step's drift and force of one contact, for the
+  // speed bound of a two-step sweep (sim/integrate/speed_bound.hpp).
+  bool have_before = false;
+  double speed2_before = 0.0, force2_before = 0.0;
   // The first step's first half kick and drift, with the forces of the step before the stretch
   // (the drift does not read the offset; the wrap needs the new one). The drift's sums go to
   // alternate halves of drift_parts_, so that a thread writing the next step's never meets one
@@ -120,7 +155,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
   DriftSums* parts = drift_parts_.data();
   const auto nt = static_cast<std::size_t>(threads);
   parts[ut] = {};
-  in_pass_order(0, false, [&](std::size_t b, std::size_t e) { sllod_kick_drift_rows(p_, box, dt, rate, b, e, parts[ut]); });
+  in_pass_order(0, false, [&](std::size_t b, std::size_t e) { drift_rows(b, e, parts[ut], nullptr); });
   if constexpr (kTeam) barrier->wait(sense);
   std::int64_t k = 0;
   for (; k < run.count; ++k) {
@@ -134,16 +169,9 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
       max_speed2 = std::max(max_speed2, this_step[u].max_speed2);
       sum_uxuy += this_step[u].sum_uxuy;
     }
-    // The bound on max|D| (neighbor_list.cpp) after this drift: it moved each grain by dt u plus
-    // the streaming dt rate (y + dt u_y / 2), whose part dt rate (y - y(0)) is not affine; 8 ulps
-    // of L per step cover the rounding of the positions. Only when the bound may be due is D
+    // The bound on max|D| after this drift (advance_bound). Only when the bound may be due is D
     // measured from the positions (a pass over 4 arrays): most steps write no per-grain sum.
-    double bound = std::numeric_limits<double>::infinity();
-    if (bound_before < bound) {
-      const double speed = std::sqrt(max_speed2), abs_rate = std::fabs(rate);
-      bound = bound_before + dt * speed * (1.0 + 0.5 * dt * abs_rate) + dt * abs_rate * bound_before +
-              position_rounding(box);
-    }
+    double bound = advance_bound(bound_before, max_speed2, dt, rate, box);
     if (criterion.due(bound * bound, strain_now)) {
       exact_parts_[ut] = list_.max_displacement2(p_, box, strain_now, rows[ut], rows[ut + 1]);
       if constexpr (kTeam) barrier->wait(sense);
@@ -166,7 +194,67 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
       }
     }
     bound_before = bound;
+    if constexpr (!kTeam) {
+      // Two steps in one sweep over the bands when the next step's list is sure to be valid:
+      // the bound on its largest speed keeps the skin criterion clear (so the step would
+      // not measure or rebuild). The same operations as single steps, in the same order
+      // within each band: the same bits.
+      bool sweep = params_.two_step_sweeps && !feedback && have_before && k + 2 < run.count && forces_.banded() &&
+                   forces_.band_count() >= kSweepBands && std::isfinite(bound);
+      LeesEdwardsBox box_b = box;
+      box_b.shear_by(rate * dt);
+      double strain_b = strain_now;
+      strain_b += rate * dt;
+      if (sweep) {
+        SpeedBoundInputs in;
+        in.speed_before = std::sqrt(speed2_before);
+        in.force_before = std::sqrt(force2_before);
+        in.speed_now = std::sqrt(max_speed2);
+        in.neighbours = forces_.max_neighbours();
+        in.mass = p_.mass;
+        in.shear_rate = rate;
+        in.dt = dt;
+        in.max_diameter = criterion.max_diameter;
+        in.skin = criterion.skin;
+        const double v = next_speed_bound(in, params_.contact);
+        const double worst = advance_bound(bound, v * v, dt, rate, box_b);
+        sweep = !criterion.due(worst * worst, strain_b);
+      }
+      if (sweep) {
+        LeesEdwardsBox box_c = box_b;
+        box_c.shear_by(rate * dt);
+        const ForceRequest req_b{rate, dt, true, false, track_energy};
+        const SweepSums r = two_step_sweep(box, box_b, box_c, rate, req, req_b);
+        if (track_energy) {  // as books() for steps a and b
+          shear_work += dt * rate * (-r.loop_a.virial_xy - p_.mass * sum_uxuy);
+          dissipated_energy += r.loop_a.dissipated;
+          shear_work += dt * rate * (-r.loop_b.virial_xy - p_.mass * r.pass_b.sum_uxuy);
+          dissipated_energy += r.loop_b.dissipated;
+        }
+        // Step b's bound, as its own iteration computes it; the speed bound says it is not due.
+        bound_before = advance_bound(bound, r.pass_b.max_speed2, dt, rate, box_b);
+        if (criterion.due(bound_before * bound_before, strain_b))
+          throw std::logic_error("two-step sweep at step " + std::to_string(step + k + 1) +
+                                 ": the speed bound (sim/integrate/speed_bound.hpp) did not hold; please report this");
+        speed2_before = r.pass_b.max_speed2;
+        force2_before = r.loop_b.max_force2;
+        box = box_c;
+        strain_now = strain_b;
+        strain_now += rate * dt;
+        criterion = list_.rebuild_criterion(n);
+        parts[(static_cast<std::size_t>(k + 2) % 2) * nt + ut] = r.pass_c;
+        rate_before = rate;
+        ++two_step_sweeps_;
+        ++k;  // with the loop's ++k: the next iteration is step c
+        continue;
+      }
+    }
     forces_.compute_rows(t, p_, list_, box, params_.contact, req);
+    if constexpr (!kTeam) {
+      have_before = true;
+      speed2_before = max_speed2;
+      force2_before = forces_.total().max_force2;
+    }
     // No barrier here: a thread's rows that no other thread reads move on at once (below); the
     // sums of all threads are read only once each thread has published its loop's end.
     if constexpr (kTeam) done->publish(t, k + 1);
@@ -203,7 +291,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     DriftSums& next = parts[(static_cast<std::size_t>(k + 1) % 2) * nt + ut];
     next = {};
     const SecondKick kick{0.5 * dt, rate_before};
-    in_pass_order(k + 1, true, [&](std::size_t b, std::size_t e) { sllod_kick_drift_rows(p_, box, dt, rate, b, e, next, &kick); });
+    in_pass_order(k + 1, true, [&](std::size_t b, std::size_t e) { drift_rows(b, e, next, &kick); });
     if (books_after_pass) books();
     if constexpr (kTeam) barrier->wait(sense);
   }
@@ -215,6 +303,56 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     last_rate_ = rate_before;
     next_rate_ = rate;
   }
+}
+
+// The tasks of two_step_schedule, with what each does: a loop adds its band's forces; a
+// pass adds the halo of its band (PairForces::fold_band: its forces are then complete),
+// kicks and drifts it, and (pass b) clears its forces for step b's loop. Step a's forces are
+// cleared band by band just before the loop that first adds to them.
+Simulation::SweepSums Simulation::two_step_sweep(const LeesEdwardsBox& box_a, const LeesEdwardsBox& box_b,
+                                                 const LeesEdwardsBox& box_c, double rate, const ForceRequest& req_a,
+                                                 const ForceRequest& req_b) {
+  const double dt = params_.dt;
+  const SecondKick kick{0.5 * dt, rate};
+  const std::size_t nb = forces_.band_count(), last = nb - 1;
+  if (sweep_layout_ != list_.layout_version() || sweep_bands_ != nb) {
+    sweep_order_ = two_step_schedule(nb);
+    sweep_layout_ = list_.layout_version();
+    sweep_bands_ = nb;
+  }
+  band_drift_.assign(2 * nb, {});
+  forces_.clear_band(0, p_);
+  forces_.clear_band(1, p_);
+  forces_.clear_band(last, p_);
+  for (const SweepTask& task : sweep_order_) {
+    const std::size_t k = task.band, b = forces_.band_begin(k), e = forces_.band_end(k);
+    switch (task.stage) {
+      case SweepStage::loop_a:
+        if (k >= 1 && k + 1 < last) forces_.clear_band(k + 1, p_);
+        forces_.band_loop(k, p_, list_, box_a, params_.contact, req_a, 0);
+        break;
+      case SweepStage::pass_b:
+        forces_.fold_band(k, p_);
+        sllod_kick_drift_rows(p_, box_b, dt, rate, b, e, band_drift_[k], &kick);
+        forces_.clear_band(k, p_);
+        break;
+      case SweepStage::loop_b:
+        forces_.band_loop(k, p_, list_, box_b, params_.contact, req_b, 1);
+        break;
+      case SweepStage::pass_c:
+        forces_.fold_band(k, p_);
+        sllod_kick_drift_rows(p_, box_c, dt, rate, b, e, band_drift_[nb + k], &kick);
+        break;
+    }
+  }
+  SweepSums r;
+  r.loop_a = forces_.close_bands(0);
+  r.loop_b = forces_.close_bands(1);
+  for (std::size_t k = 0; k < nb; ++k) {
+    add_drift(r.pass_b, band_drift_[k]);
+    add_drift(r.pass_c, band_drift_[nb + k]);
+  }
+  return r;
 }
 
 void Simulation::sllod_step(double rate, bool observe) { sllod_steps(rate, 1, observe); }

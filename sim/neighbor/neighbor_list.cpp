@@ -39,7 +39,7 @@ bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const 
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  const std::size_t ints = start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
+  const std::size_t ints = 2 * band_.capacity() + start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
                            prev_start_.capacity() + prev_partner_.capacity() +
                            old_partner_id_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
                            order_.capacity() + index_of_id_.capacity() + candidates_.capacity();
@@ -57,7 +57,33 @@ NeighborList::Saved NeighborList::save() const {
   return s;
 }
 
-void NeighborList::restore(const Saved& s) {
+std::pair<int, double> NeighborList::cell_grid(double L) const {
+  const double reach = max_diameter_ + skin_;
+  const int nc = static_cast<int>(std::floor(L / reach));
+  const int ncell = nc >= 4 ? nc : 1;
+  return {ncell, L / ncell};
+}
+
+void NeighborList::group_bands(const std::vector<std::size_t>& cell_row_start) {
+  const std::size_t n = cell_row_start.back();
+  band_.assign(1, 0);
+  for (std::size_t r = 1; r + 1 < cell_row_start.size(); ++r)
+    if (cell_row_start[r] - band_.back() >= kBandRows && n - cell_row_start[r] >= kBandRows)
+      band_.push_back(cell_row_start[r]);
+  band_.push_back(n);
+}
+
+void NeighborList::restore(const Saved& s, const Particles& p, const LeesEdwardsBox& box) {
+  // The bands of the build that made this list: its rows are sorted by the cell of the
+  // position at that build (build_x, build_y), with the same cell grid as build().
+  const auto [ncell, w] = cell_grid(box.length);
+  std::vector<std::size_t> row_start(static_cast<std::size_t>(ncell) + 1, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int cy = ncell == 1 ? 0 : std::min(ncell - 1, static_cast<int>(p.build_y[i] / w));
+    ++row_start[static_cast<std::size_t>(cy) + 1];
+  }
+  std::partial_sum(row_start.begin(), row_start.end(), row_start.begin());
+  group_bands(row_start);
   start_.assign(s.start.begin(), s.start.end());
   partner_.assign(s.partner.begin(), s.partner.end());
   tangential_displacement_ = s.ut;
@@ -95,6 +121,7 @@ void NeighborList::import_history(const std::vector<std::int64_t>& ids, const st
     old_ut_[slot] = ut[c];
   }
   start_.clear();  // force a build, which consumes the imported history
+  band_.clear();
   layout_version_ = next_layout_version();
   partner_.clear();
   owner_.clear();
@@ -144,11 +171,8 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
     prev_ut_.swap(tangential_displacement_);
   }
   const double L = box.length;
-  const double reach = max_diameter_ + skin_;
-  const int nc = static_cast<int>(std::floor(L / reach));
-  const bool use_cells = nc >= 4;
-  const int ncell = use_cells ? nc : 1;
-  const double w = L / ncell;
+  const auto [ncell, w] = cell_grid(L);
+  const bool use_cells = ncell > 1;
 
   // Counting sort by cell, ties broken by id: the order depends only on positions and ids.
   index_of_id_.assign(n, 0);
@@ -171,6 +195,12 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
     }
   }
   p.permute(order_);
+  {
+    std::vector<std::size_t> row_start(static_cast<std::size_t>(ncell) + 1, n);
+    for (int r = 0; r < ncell; ++r)
+      row_start[static_cast<std::size_t>(r)] = static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(r * ncell)]);
+    group_bands(row_start);
+  }
   // After the permutation particles of cell c occupy [cell_start_[c], cell_start_[c+1]).
 
   start_.assign(n + 1, 0);

@@ -7,6 +7,7 @@
 // from a checkpoint (where a build is forced) continues bit for bit.
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sim/core/box.hpp"
@@ -50,6 +51,13 @@ class NeighborList {
   // Changes whenever the rows or partners change (build, restore, import): for caches of the layout.
   std::uint64_t layout_version() const { return layout_version_; }
   double skin() const { return skin_; }
+  // Bands of rows for the one-thread force loop and its two-step sweeps (PairForces,
+  // Simulation): consecutive cell rows of the last build, at least kBandRows rows each but the
+  // last, as row offsets (bands() .size() - 1 bands). The rows are sorted by cell row, so the
+  // partners of a band lie in it and the next band; those of band 0 also in the last band
+  // (across the periodic boundary in y). One band without cells.
+  static constexpr std::size_t kBandRows = 256;
+  const std::vector<std::size_t>& bands() const { return band_; }
 
   // Live contact history as (id_i, id_j, u_t) triples with id_i < id_j, sorted: for files.
   void export_history(const Particles& p, std::vector<std::int64_t>& ids,
@@ -63,19 +71,26 @@ class NeighborList {
     std::int64_t builds = 0;
   };
   Saved save() const;
-  void restore(const Saved& s);
+  // p and box: the particles and box of the restored state (the bands come from the
+  // positions at the build, p.build_x and p.build_y).
+  void restore(const Saved& s, const Particles& p, const LeesEdwardsBox& box);
   // Seeds the history carried into the next build (start from another file's contacts).
   void import_history(const std::vector<std::int64_t>& ids, const std::vector<double>& ut,
                       std::size_t n_particles);
 
  private:
   void index_owners();
+  // band_ from the first row of each cell row (ncell + 1 offsets).
+  void group_bands(const std::vector<std::size_t>& cell_row_start);
+  // The cell grid of a build in a box of side L: cells per side (1: no cells) and their width.
+  std::pair<int, double> cell_grid(double L) const;
   static std::uint64_t next_layout_version();
   double skin_ = 0.2, max_diameter_ = 1.0;
   double strain_at_build_ = 0.0;
   std::int64_t builds_ = 0;
   std::uint64_t layout_version_ = 0;
   std::vector<std::int32_t> start_, partner_, owner_;
+  std::vector<std::size_t> band_;
   std::vector<double> tangential_displacement_;
   // The list before a build, in the rows before its sort (the history is carried over by rows).
   std::vector<std::int32_t> prev_start_, prev_partner_;

@@ -189,7 +189,7 @@ Simulation restore_checkpoint(const h5md::Checkpoint& c, const RunConfig& config
   for (auto j : saved.partner)
     if (j < 0 || j >= static_cast<std::int64_t>(n)) throw std::runtime_error("checkpoint: bad neighbour index");
   Simulation sim(std::move(p), box, simulation_params(config, 1), false);
-  sim.neighbors().restore(saved);
+  sim.neighbors().restore(saved, sim.particles(), box);
   // A format-1 checkpoint does not say where the list was built (its disp_x/disp_y, read into
   // build_x/build_y above, are overwritten here): build it again (the history
   // is carried over), so the list is valid; the run goes on as exactly as that allows.

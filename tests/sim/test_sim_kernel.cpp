@@ -104,6 +104,8 @@ TEST_P(KernelVersusReference, ForcesTorquesVirialAndHistoryAgree) {
   EXPECT_GT(cross, 0u);  // contacts across the sheared boundary are exercised
 
   const KernelResult one = run_kernel(sim, sp.contact, rate, 1);
+  // From 4 bands of rows on, one thread runs the loop band by band with halos (PairForces).
+  EXPECT_EQ(sim.pair_forces().banded(), n >= 2000);
   expect_matches_reference(one, ref, 1e-12);
   // Newton's third law: the forces sum to zero.
   EXPECT_NEAR(std::accumulate(one.fx.begin(), one.fx.end(), 0.0), 0.0, 1e-12);
@@ -132,9 +134,10 @@ TEST_P(KernelVersusReference, ForcesTorquesVirialAndHistoryAgree) {
 }
 
 // N = 24 uses the brute-force path of the list builder (fewer than 4 cells a side), N = 600
-// the cell list; strains give offsets 0, 0.3 L, 0.5 L and 0.25 L.
+// the cell list, N = 2000 also the one-thread loop by bands (7 bands, halos for band 1 and the
+// last band); strains give offsets 0, 0.3 L, 0.5 L and 0.25 L.
 INSTANTIATE_TEST_SUITE_P(RandomDense, KernelVersusReference,
-                         ::testing::Combine(::testing::Values(24, 600), ::testing::Values(0.0, 0.3, 0.5, 17.25)));
+                         ::testing::Combine(::testing::Values(24, 600, 2000), ::testing::Values(0.0, 0.3, 0.5, 17.25)));
 
 TEST(KernelVersusReference, UnclippedFrictionlessAndUndampedLaws) {
   LeesEdwardsBox box;
