@@ -16,7 +16,7 @@ case $mode in
     # (Determinism is left to the Release tests: it compares thread counts, which TSan covers.)
     wanted=(test_kill_run test_bad_files test_protocol test_restart test_full_disk test_energy_balance
             test_io test_sim_collision test_sim_friction test_sim_momentum test_sim_kernel
-            test_sim_lees_edwards test_sim_sllod test_sim_observables test_sim_initial_state test_sim_config
+            test_sim_lees_edwards test_sim_sllod test_sim_sweep test_sim_observables test_sim_initial_state test_sim_config
             test_sim_block_average)
     export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
     export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
