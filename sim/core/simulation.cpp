@@ -164,11 +164,9 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     const ForceRequest req{rate, dt, true, run.observe_last && k + 1 == run.count, track_energy || feedback};
     const DriftSums* this_step = parts + (static_cast<std::size_t>(k) % 2) * nt;
     // Every thread takes the same decisions from the same parts.
-    double max_speed2 = 0.0, sum_uxuy = 0.0;
-    for (std::size_t u = 0; u < nt; ++u) {
-      max_speed2 = std::max(max_speed2, this_step[u].max_speed2);
-      sum_uxuy += this_step[u].sum_uxuy;
-    }
+    DriftSums drift;
+    for (std::size_t u = 0; u < nt; ++u) add_drift(drift, this_step[u]);
+    const double max_speed2 = drift.max_speed2, sum_uxuy = drift.sum_uxuy;
     // The bound on max|D| after this drift (advance_bound). Only when the bound may be due is D
     // measured from the positions (a pass over 4 arrays): most steps write no per-grain sum.
     double bound = advance_bound(bound_before, max_speed2, dt, rate, box);
@@ -199,13 +197,14 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
       // the bound on its largest speed keeps the skin criterion clear (so the step would
       // not measure or rebuild). The same operations as single steps, in the same order
       // within each band: the same bits.
-      bool sweep = params_.two_step_sweeps && !feedback && have_before && k + 2 < run.count && forces_.banded() &&
-                   forces_.band_count() >= kSweepBands && std::isfinite(bound);
+      const bool may_sweep = params_.two_step_sweeps && !feedback && have_before && k + 2 < run.count &&
+                             forces_.banded() && forces_.band_count() >= kSweepBands && std::isfinite(bound);
       LeesEdwardsBox box_b = box;
-      box_b.shear_by(rate * dt);
       double strain_b = strain_now;
-      strain_b += rate * dt;
-      if (sweep) {
+      bool sweep = false;
+      if (may_sweep) {
+        box_b.shear_by(rate * dt);
+        strain_b += rate * dt;
         SpeedBoundInputs in;
         in.speed_before = std::sqrt(speed2_before);
         in.force_before = std::sqrt(force2_before);

@@ -39,7 +39,7 @@ bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const 
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  const std::size_t ints = 2 * band_.capacity() + start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
+  const std::size_t ints = 2 * (band_.capacity() + cell_row_start_.capacity()) + start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
                            prev_start_.capacity() + prev_partner_.capacity() +
                            old_partner_id_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
                            order_.capacity() + index_of_id_.capacity() + candidates_.capacity();
@@ -64,12 +64,12 @@ std::pair<int, double> NeighborList::cell_grid(double L) const {
   return {ncell, L / ncell};
 }
 
-void NeighborList::group_bands(const std::vector<std::size_t>& cell_row_start) {
-  const std::size_t n = cell_row_start.back();
+void NeighborList::group_bands() {
+  const std::vector<std::size_t>& row = cell_row_start_;
+  const std::size_t n = row.back();
   band_.assign(1, 0);
-  for (std::size_t r = 1; r + 1 < cell_row_start.size(); ++r)
-    if (cell_row_start[r] - band_.back() >= kBandRows && n - cell_row_start[r] >= kBandRows)
-      band_.push_back(cell_row_start[r]);
+  for (std::size_t r = 1; r + 1 < row.size(); ++r)
+    if (row[r] - band_.back() >= kBandRows && n - row[r] >= kBandRows) band_.push_back(row[r]);
   band_.push_back(n);
 }
 
@@ -77,13 +77,10 @@ void NeighborList::restore(const Saved& s, const Particles& p, const LeesEdwards
   // The bands of the build that made this list: its rows are sorted by the cell of the
   // position at that build (build_x, build_y), with the same cell grid as build().
   const auto [ncell, w] = cell_grid(box.length);
-  std::vector<std::size_t> row_start(static_cast<std::size_t>(ncell) + 1, 0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const int cy = ncell == 1 ? 0 : std::min(ncell - 1, static_cast<int>(p.build_y[i] / w));
-    ++row_start[static_cast<std::size_t>(cy) + 1];
-  }
-  std::partial_sum(row_start.begin(), row_start.end(), row_start.begin());
-  group_bands(row_start);
+  cell_row_start_.assign(static_cast<std::size_t>(ncell) + 1, 0);
+  for (std::size_t i = 0; i < p.size(); ++i) ++cell_row_start_[static_cast<std::size_t>(cell_of(p.build_y[i], ncell, w)) + 1];
+  std::partial_sum(cell_row_start_.begin(), cell_row_start_.end(), cell_row_start_.begin());
+  group_bands();
   start_.assign(s.start.begin(), s.start.end());
   partner_.assign(s.partner.begin(), s.partner.end());
   tangential_displacement_ = s.ut;
@@ -180,9 +177,7 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
   cell_of_.assign(n, 0);
   cell_start_.assign(static_cast<std::size_t>(ncell * ncell) + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    int cx = std::min(ncell - 1, static_cast<int>(p.x[i] / w));
-    int cy = std::min(ncell - 1, static_cast<int>(p.y[i] / w));
-    cell_of_[i] = cy * ncell + cx;
+    cell_of_[i] = cell_of(p.y[i], ncell, w) * ncell + cell_of(p.x[i], ncell, w);
     ++cell_start_[static_cast<std::size_t>(cell_of_[i]) + 1];
   }
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
@@ -195,12 +190,10 @@ void NeighborList::build(Particles& p, const LeesEdwardsBox& box, double strain)
     }
   }
   p.permute(order_);
-  {
-    std::vector<std::size_t> row_start(static_cast<std::size_t>(ncell) + 1, n);
-    for (int r = 0; r < ncell; ++r)
-      row_start[static_cast<std::size_t>(r)] = static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(r * ncell)]);
-    group_bands(row_start);
-  }
+  cell_row_start_.assign(static_cast<std::size_t>(ncell) + 1, n);
+  for (int r = 0; r < ncell; ++r)
+    cell_row_start_[static_cast<std::size_t>(r)] = static_cast<std::size_t>(cell_start_[static_cast<std::size_t>(r * ncell)]);
+  group_bands();
   // After the permutation particles of cell c occupy [cell_start_[c], cell_start_[c+1]).
 
   start_.assign(n + 1, 0);

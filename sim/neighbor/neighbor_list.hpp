@@ -6,6 +6,7 @@
 // hence the force summation order are a pure function of positions and ids: a run restarted
 // from a checkpoint (where a build is forced) continues bit for bit.
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -80,10 +81,12 @@ class NeighborList {
 
  private:
   void index_owners();
-  // band_ from the first row of each cell row (ncell + 1 offsets).
-  void group_bands(const std::vector<std::size_t>& cell_row_start);
+  // band_ from cell_row_start_, the first row of each cell row (ncell + 1 offsets).
+  void group_bands();
   // The cell grid of a build in a box of side L: cells per side (1: no cells) and their width.
   std::pair<int, double> cell_grid(double L) const;
+  // The cell column or row of coordinate v in that grid (build and restore must agree).
+  static int cell_of(double v, int ncell, double w) { return std::min(ncell - 1, static_cast<int>(v / w)); }
   static std::uint64_t next_layout_version();
   double skin_ = 0.2, max_diameter_ = 1.0;
   double strain_at_build_ = 0.0;
@@ -100,6 +103,7 @@ class NeighborList {
   std::vector<double> old_ut_;
   // Scratch kept between builds (no allocation in steady state).
   std::vector<std::int32_t> cell_of_, cell_start_, order_, index_of_id_, candidates_;
+  std::vector<std::size_t> cell_row_start_;
 };
 
 }  // namespace granular
