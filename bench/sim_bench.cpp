@@ -20,11 +20,16 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   long long steps = 1000;
   int threads = 1, repeats = 3;
+  bool no_sweeps = false;
+  int sweep_steps = static_cast<int>(granular::PairForces::kMaxSweepSteps);
   app.add_option("config", config_path, "config file")->required();
   app.add_option("--set", sets, "override a key: section.key=value (repeatable)");
   app.add_option("--steps", steps, "SLLOD steps per repeat");
   app.add_option("--threads", threads, "OpenMP threads");
   app.add_option("--repeats", repeats, "repeats (the median is reported)");
+  app.add_flag("--no-sweeps", no_sweeps, "one step per pass over the particles (SimulationParams::band_sweeps off)");
+  app.add_option("--sweep-steps", sweep_steps, "most steps per sweep (SimulationParams::sweep_steps)")
+      ->check(CLI::Range(2, static_cast<int>(granular::PairForces::kMaxSweepSteps)));
   CLI11_PARSE(app, argc, argv);
 
   const granular::RunConfig config = granular::load_config(config_path, sets);
@@ -35,10 +40,12 @@ int main(int argc, char** argv) {
   const std::int64_t series = config.output.series_interval;
   std::vector<double> speeds;
   std::size_t state_bytes = 0, list_bytes = 0, scratch_bytes = 0, pairs = 0;
-  std::int64_t builds = 0, measurements = 0, sweeps = 0;
+  std::int64_t builds = 0, measurements = 0, sweeps = 0, swept = 0;
   for (int r = 0; r < std::max(1, repeats); ++r) {
     granular::Simulation sim = initial;
     sim.params().threads = threads;
+    sim.params().band_sweeps = !no_sweeps;
+    sim.params().sweep_steps = sweep_steps;
     sim.refresh_forces(rate, true);
     const std::int64_t builds0 = sim.neighbors().builds(), measurements0 = sim.displacement_measurements();
     const auto t0 = std::chrono::steady_clock::now();
@@ -58,7 +65,8 @@ int main(int argc, char** argv) {
     pairs = sim.neighbors().pair_count();
     builds = sim.neighbors().builds() - builds0;
     measurements = sim.displacement_measurements() - measurements0;
-    sweeps = sim.two_step_sweeps();
+    sweeps = sim.sweeps();
+    swept = sim.swept_steps();
   }
   std::vector<double> sorted = speeds;
   std::sort(sorted.begin(), sorted.end());
@@ -67,9 +75,9 @@ int main(int argc, char** argv) {
               n, steps, threads, sorted[sorted.size() / 2]);
   for (std::size_t k = 0; k < speeds.size(); ++k) std::printf("%s%.6e", k ? ", " : "", speeds[k]);
   std::printf("], \"bytes_per_particle\": {\"state\": %.1f, \"neighbour_and_history\": %.1f, \"force_scratch\": %.1f, "
-              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld, \"displacement_measurements\": %lld, \"two_step_sweeps\": %lld}\n",
+              "\"total\": %.1f}, \"pairs_per_particle\": %.3f, \"list_builds\": %lld, \"displacement_measurements\": %lld, \"sweeps\": %lld, \"swept_steps\": %lld}\n",
               double(state_bytes) / n, double(list_bytes) / n, double(scratch_bytes) / n,
               double(state_bytes + list_bytes + scratch_bytes) / n, double(pairs) / n, static_cast<long long>(builds),
-              static_cast<long long>(measurements), static_cast<long long>(sweeps));
+              static_cast<long long>(measurements), static_cast<long long>(sweeps), static_cast<long long>(swept));
   return 0;
 }

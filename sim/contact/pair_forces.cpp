@@ -20,9 +20,9 @@ struct LocalSums {
 
 // Where a force on partner j goes: the arrays (fx, fy, tq) for j < direct_end, else a
 // record in `foreign` (a partner owned by another thread, added after a barrier), or with no
-// `foreign`, a halo (band 0 of one thread, PairForces::band_loop): `next` for the rows from
-// next_begin (band 1), `top` for those from top_begin (the last band); a halo of r rows
-// holds fx, fy and torque, r values each.
+// `foreign`, a halo (the low bands of one thread, PairForces::band_loop): `next` for the rows
+// from next_begin (the next band), `top` for those from top_begin (the last band, band 0's
+// partners across the boundary); a halo of r rows holds fx, fy and torque, r values each.
 struct Sink {
   double* fx;
   double* fy;
@@ -203,9 +203,11 @@ void PairForces::plan_bands(const NeighborList& list, std::size_t n) {
   max_neighbours_ = 0;
   for (auto c : count) max_neighbours_ = std::max(max_neighbours_, static_cast<std::size_t>(c));
   if (!banded_) band_ = {0, n};
-  halo_next_.assign(banded_ ? 3 * (band_[2] - band_[1]) : 0, 0.0);
+  halo_bands_ = banded_ ? std::min(kHaloBands, band_count() - 2) : 0;
+  halo_low_.resize(kHaloBands);
+  for (std::size_t b = 1; b <= kHaloBands; ++b) halo_low_[b - 1].assign(b <= halo_bands_ ? 3 * (band_[b + 1] - band_[b]) : 0, 0.0);
   halo_top_.assign(banded_ ? 3 * (n - band_[band_count() - 1]) : 0, 0.0);
-  band_sums_.assign(2 * band_count(), {});
+  band_sums_.assign(kMaxSweepSteps * band_count(), {});
 }
 
 void PairForces::clear_band(std::size_t b, Particles& p) {
@@ -214,29 +216,29 @@ void PairForces::clear_band(std::size_t b, Particles& p) {
   std::fill(p.fy.begin() + lo, p.fy.begin() + hi, 0.0);
   std::fill(p.torque.begin() + lo, p.torque.begin() + hi, 0.0);
   if (!banded_) return;
-  if (b == 1) std::fill(halo_next_.begin(), halo_next_.end(), 0.0);
+  if (b >= 1 && b <= halo_bands_) std::fill(halo_low_[b - 1].begin(), halo_low_[b - 1].end(), 0.0);
   if (b == band_count() - 1) std::fill(halo_top_.begin(), halo_top_.end(), 0.0);
 }
 
 void PairForces::band_loop(std::size_t b, Particles& p, NeighborList& list, const LeesEdwardsBox& box,
                            const ContactParams& law, const ForceRequest& req, int set) {
   Sink sink{p.fx.data(), p.fy.data(), p.torque.data(), p.size(), nullptr};
-  if (banded_ && b == 0) {
-    sink.direct_end = band_[1];
-    sink.next = halo_next_.data();
-    sink.next_begin = band_[1];
-    sink.next_rows = band_[2] - band_[1];
+  if (b < halo_bands_) {  // the reactions on band b + 1 go to its halo (band 0's on the last band too)
+    sink.direct_end = band_[b + 1];
+    sink.next = halo_low_[b].data();
+    sink.next_begin = band_[b + 1];
+    sink.next_rows = band_[b + 2] - band_[b + 1];
     sink.top = halo_top_.data();
-    sink.top_begin = band_[band_count() - 1];
-    sink.top_rows = p.size() - sink.top_begin;
+    sink.top_begin = b == 0 ? band_[band_count() - 1] : p.size();
+    sink.top_rows = p.size() - band_[band_count() - 1];
   }
   dispatch(band_[b], band_[b + 1], p, list, box, law, req, sink, band_sums_[static_cast<std::size_t>(set) * band_count() + b],
            &thread_pairs_[0]);
 }
 
 void PairForces::fold_band(std::size_t b, Particles& p) {
-  if (!banded_ || (b != 1 && b != band_count() - 1)) return;
-  const std::vector<double>& h = b == 1 ? halo_next_ : halo_top_;
+  if (!banded_ || ((b < 1 || b > halo_bands_) && b != band_count() - 1)) return;
+  const std::vector<double>& h = b == band_count() - 1 ? halo_top_ : halo_low_[b - 1];
   const std::size_t begin = band_[b], rows = band_[b + 1] - begin;
   for (std::size_t r = 0; r < rows; ++r) {
     p.fx[begin + r] += h[r];
@@ -301,11 +303,11 @@ void PairForces::compute_rows(int thread, Particles& p, NeighborList& list, cons
     std::fill(p.fx.begin(), p.fx.end(), 0.0);
     std::fill(p.fy.begin(), p.fy.end(), 0.0);
     std::fill(p.torque.begin(), p.torque.end(), 0.0);
-    std::fill(halo_next_.begin(), halo_next_.end(), 0.0);
+    for (auto& h : halo_low_) std::fill(h.begin(), h.end(), 0.0);
     std::fill(halo_top_.begin(), halo_top_.end(), 0.0);
     thread_pairs_[0].clear();
     for (std::size_t band = 0; band < band_count(); ++band) band_loop(band, p, list, box, law, req);
-    fold_band(1, p);
+    for (std::size_t band = 1; band <= halo_bands_; ++band) fold_band(band, p);
     fold_band(band_count() - 1, p);
     close_bands();
     return;
@@ -376,8 +378,9 @@ ContactSums PairForces::compute(Particles& p, NeighborList& list, const LeesEdwa
 std::size_t PairForces::memory_bytes() const {
   std::size_t bytes = bounds_.capacity() * sizeof(std::size_t) + thread_sums_.capacity() * sizeof(ContactSums) +
                       (contact_count_.capacity() + contact_pairs_.capacity() + neighbour_count_.capacity()) * sizeof(std::int32_t) +
-                      (halo_next_.capacity() + halo_top_.capacity()) * sizeof(double) +
+                      halo_top_.capacity() * sizeof(double) +
                       (band_.capacity()) * sizeof(std::size_t) + band_sums_.capacity() * sizeof(ContactSums);
+  for (const auto& v : halo_low_) bytes += v.capacity() * sizeof(double);
   for (const auto& v : thread_pairs_) bytes += v.capacity() * sizeof(std::int32_t);
   for (const auto& v : thread_foreign_) bytes += v.capacity() * sizeof(ForeignForce);
   return bytes;

@@ -20,7 +20,7 @@ struct ContactSums {
   double elastic_energy = 0;  // sum k_n delta^2 / 2 + k_t u_t^2 / 2
   double dissipated = 0;  // energy removed in this step by dashpots, sliding, and discarded springs (>= 0)
   std::int64_t contacts = 0;
-  double max_force2 = 0;  // largest |F|^2 of one contact (for Simulation's two-step sweeps)
+  double max_force2 = 0;  // largest |F|^2 of one contact (for Simulation's sweeps)
 };
 
 // The reaction on a partner owned by another thread, added by that thread after the loop.
@@ -77,26 +77,31 @@ class PairForces {
   std::size_t memory_bytes() const;
 
   // One thread (plan(list, n, 1)) runs the loop band by band (NeighborList::bands) in band
-  // order. Band 0's reactions on band 1 and on the last band (its partners across the periodic
-  // boundary) go to halos, which are added to those bands' rows after their own sums
-  // (F = own + halo), and each band keeps its own sums, added in band order at the end: every
+  // order. The reactions of band b - 1 on band b for b = 1 .. halo_bands() (at most
+  // kHaloBands), and those of band 0 on the last band (its partners across the periodic
+  // boundary), go to halos, which are added to those bands' rows after their own sums
+  // (F = own + halo); each band keeps its own sums, added in band order at the end. Every
   // band's forces and sums are then the same whatever the order of the bands' loops, given
-  // that a band's loop comes after the loop of the band below (its reactions come first) and
-  // band 0's after band 1's and the last band's rows are ready. Simulation's two-step sweeps
-  // use this to run the loops of two steps in one pass over the bands, with the bits of single
-  // steps. With fewer than 4 bands (or a list whose partners are not local) there are no halos.
+  // that the loop of a band above halo_bands() comes after the loop of the band below (its
+  // reactions come first). Simulation's sweeps use this to run the loops of up to
+  // kMaxSweepSteps steps in one pass over the bands, with the bits of single steps (a sweep's
+  // step s runs the loops of bands 0 .. s - 1 last, after those of band s on). With fewer
+  // than 4 bands (or a list whose partners are not local) there are no halos.
+  static constexpr std::size_t kHaloBands = 3;
+  static constexpr std::size_t kMaxSweepSteps = kHaloBands + 1;
+  std::size_t halo_bands() const { return halo_bands_; }
   bool banded() const { return banded_; }
   std::size_t band_count() const { return band_.size() - 1; }
   std::size_t band_begin(std::size_t b) const { return band_[b]; }
   std::size_t band_end(std::size_t b) const { return band_[b + 1]; }
-  // Zero the force rows of band b and, for band 1 and the last band, their halo.
+  // Zero the force rows of band b and its halo (bands 1 .. halo_bands() and the last).
   void clear_band(std::size_t b, Particles& p);
   // The loop over the owners of band b (forces added; its sums kept for close_bands(set):
-  // a two-step sweep keeps the sums of its two steps in sets 0 and 1).
+  // a sweep keeps the sums of its step s in set s < kMaxSweepSteps).
   void band_loop(std::size_t b, Particles& p, NeighborList& list, const LeesEdwardsBox& box, const ContactParams& law,
                  const ForceRequest& req, int set = 0);
-  // Adds the halo of band b (band 1 and the last band) into its force rows: once b's forces
-  // are complete (the loops of bands b - 1, b and 0 are done).
+  // Adds the halo of band b (bands 1 .. halo_bands() and the last) into its force rows: once
+  // b's forces are complete (the loops of bands b - 1, b and, for the last, 0 are done).
   void fold_band(std::size_t b, Particles& p);
   // The bands' sums in band order, as the step's total (total(), finish()).
   ContactSums close_bands(int set = 0);
@@ -111,14 +116,16 @@ class PairForces {
   std::vector<std::uint8_t> read_by_earlier_;           // scratch of find_shared_rows
   std::vector<std::vector<ForeignForce>> thread_foreign_;  // reactions on other threads' rows
   void find_shared_rows(const NeighborList& list, std::size_t n, int threads);
-  // One thread: bands, halos (fx, fy, torque of band 1's rows, then of the last band's) and
-  // each band's sums.
+  // One thread: bands, halos (fx, fy, torque of the rows of bands 1 .. halo_bands_ and of the
+  // last band) and each band's sums.
   void plan_bands(const NeighborList& list, std::size_t n);
   std::vector<std::size_t> band_{0, 0};
   bool banded_ = false;
   std::uint64_t band_layout_ = 0;
   std::size_t band_n_ = 0;
-  std::vector<double> halo_next_, halo_top_;
+  std::vector<std::vector<double>> halo_low_;  // of bands 1 .. kHaloBands
+  std::vector<double> halo_top_;
+  std::size_t halo_bands_ = 0;
   std::vector<ContactSums> band_sums_;
   std::size_t max_neighbours_ = 0;
   std::vector<std::int32_t> neighbour_count_;  // scratch of plan_bands

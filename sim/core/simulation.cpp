@@ -46,8 +46,8 @@ void add_drift(DriftSums& total, const DriftSums& part) {
   total.max_speed2 = std::max(total.max_speed2, part.max_speed2);
 }
 
-// Two-step sweeps need a few bands between band 0 and the last (whose tasks wait for the
-// end of the sweep) for the state of a band to be reused.
+// Sweeps need a few bands between the first ones and the last (whose tasks wait for the end
+// of the sweep) for the state of a band to be reused.
 constexpr std::size_t kSweepBands = 6;
 }  // namespace
 
@@ -130,7 +130,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
   };
   // The first half kick and drift of rows [b, e) in the current box (with the last step's
   // second half kick first where `kick`); one thread adds each band's sums as a whole, as a
-  // two-step sweep does.
+  // sweep does.
   auto drift_rows = [&](std::size_t b, std::size_t e, DriftSums& sums, const SecondKick* kick) {
     if constexpr (kTeam) {
       sllod_kick_drift_rows(p_, box, dt, rate, b, e, sums, kick);
@@ -141,7 +141,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     }
   };
   // One thread: the largest speed of the last step's drift and force of one contact, for the
-  // speed bound of a two-step sweep (sim/integrate/speed_bound.hpp).
+  // speed bounds of a sweep (sim/integrate/speed_bound.hpp).
   bool have_before = false;
   double speed2_before = 0.0, force2_before = 0.0;
   // The first step's first half kick and drift, with the forces of the step before the stretch
@@ -193,18 +193,16 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
     }
     bound_before = bound;
     if constexpr (!kTeam) {
-      // Two steps in one sweep over the bands when the next step's list is sure to be valid:
-      // the bound on its largest speed keeps the skin criterion clear (so the step would
-      // not measure or rebuild). The same operations as single steps, in the same order
-      // within each band: the same bits.
-      const bool may_sweep = params_.two_step_sweeps && !feedback && have_before && k + 2 < run.count &&
-                             forces_.banded() && forces_.band_count() >= kSweepBands && std::isfinite(bound);
-      LeesEdwardsBox box_b = box;
-      double strain_b = strain_now;
-      bool sweep = false;
-      if (may_sweep) {
-        box_b.shear_by(rate * dt);
-        strain_b += rate * dt;
+      // Up to sweep_steps steps in one sweep over the bands when the lists of the steps after
+      // this one are sure to be valid: the chained bounds on their largest speeds keep the
+      // skin criterion clear (so none of them would measure or rebuild). The same operations
+      // as single steps, in the same order within each band: the same bits.
+      const std::size_t nb = forces_.band_count();
+      std::size_t steps = 0;  // of the sweep: 0 (none) or 2 .. sweep_steps
+      if (params_.band_sweeps && !feedback && have_before && forces_.banded() && nb >= kSweepBands &&
+          std::isfinite(bound)) {
+        const auto most = std::min({static_cast<std::size_t>(std::max(params_.sweep_steps, 0)),
+                                    forces_.halo_bands() + 1, nb - 3, static_cast<std::size_t>(run.count - k - 1)});
         SpeedBoundInputs in;
         in.speed_before = std::sqrt(speed2_before);
         in.force_before = std::sqrt(force2_before);
@@ -215,36 +213,58 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
         in.dt = dt;
         in.max_diameter = criterion.max_diameter;
         in.skin = criterion.skin;
-        const double v = next_speed_bound(in, params_.contact);
-        const double worst = advance_bound(bound, v * v, dt, rate, box_b);
-        sweep = !criterion.due(worst * worst, strain_b);
-      }
-      if (sweep) {
-        LeesEdwardsBox box_c = box_b;
-        box_c.shear_by(rate * dt);
-        const ForceRequest req_b{rate, dt, true, false, track_energy};
-        const SweepSums r = two_step_sweep(box, box_b, box_c, rate, req, req_b);
-        if (track_energy) {  // as books() for steps a and b
-          shear_work += dt * rate * (-r.loop_a.virial_xy - p_.mass * sum_uxuy);
-          dissipated_energy += r.loop_a.dissipated;
-          shear_work += dt * rate * (-r.loop_b.virial_xy - p_.mass * r.pass_b.sum_uxuy);
-          dissipated_energy += r.loop_b.dissipated;
+        LeesEdwardsBox box_s = box;
+        double strain_s = strain_now, worst = bound;
+        for (std::size_t s = 1; s < most; ++s) {  // may step s's loop run in the sweep?
+          box_s.shear_by(rate * dt);
+          strain_s += rate * dt;
+          const double v = next_speed_bound(in, params_.contact);
+          worst = advance_bound(worst, v * v, dt, rate, box_s);
+          if (criterion.due(worst * worst, strain_s)) break;
+          steps = s + 1;
+          const double f = contact_force_bound(in, params_.contact);  // step s - 1's, for step s + 1
+          in.speed_before = in.speed_now;
+          in.force_before = f;
+          in.speed_now = v;
         }
-        // Step b's bound, as its own iteration computes it; the speed bound says it is not due.
-        bound_before = advance_bound(bound, r.pass_b.max_speed2, dt, rate, box_b);
-        if (criterion.due(bound_before * bound_before, strain_b))
-          throw std::logic_error("two-step sweep at step " + std::to_string(step + k + 1) +
-                                 ": the speed bound (sim/integrate/speed_bound.hpp) did not hold; please report this");
-        speed2_before = r.pass_b.max_speed2;
-        force2_before = r.loop_b.max_force2;
-        box = box_c;
-        strain_now = strain_b;
-        strain_now += rate * dt;
+      }
+      if (steps >= 2) {
+        std::vector<LeesEdwardsBox>& boxes = sweep_boxes_;
+        std::vector<double>& strains = sweep_strains_;
+        strains.resize(steps + 1);
+        boxes.assign(1, box);
+        strains[0] = strain_now;
+        for (std::size_t s = 1; s <= steps; ++s) {  // the boxes and strains single steps reach
+          boxes.push_back(boxes.back());
+          boxes.back().shear_by(rate * dt);
+          strains[s] = strains[s - 1];
+          strains[s] += rate * dt;
+        }
+        SweepSums& r = sweep_sums_;
+        band_sweep(boxes, rate, req, r);
+        if (track_energy) {  // as books() for each step
+          for (std::size_t s = 0; s < steps; ++s) {
+            shear_work += dt * rate * (-r.loops[s].virial_xy - p_.mass * (s == 0 ? sum_uxuy : r.drifts[s].sum_uxuy));
+            dissipated_energy += r.loops[s].dissipated;
+          }
+        }
+        // Each step's bound, as its own iteration computes it; the speed bounds say none is due.
+        for (std::size_t s = 1; s < steps; ++s) {
+          bound_before = advance_bound(bound_before, r.drifts[s].max_speed2, dt, rate, boxes[s]);
+          if (criterion.due(bound_before * bound_before, strains[s]))
+            throw std::logic_error("sweep at step " + std::to_string(step + k + s) +
+                                   ": the speed bound (sim/integrate/speed_bound.hpp) did not hold; please report this");
+        }
+        speed2_before = r.drifts[steps - 1].max_speed2;
+        force2_before = r.loops[steps - 1].max_force2;
+        box = boxes[steps];
+        strain_now = strains[steps];
         criterion = list_.rebuild_criterion(n);
-        parts[(static_cast<std::size_t>(k + 2) % 2) * nt + ut] = r.pass_c;
+        parts[(static_cast<std::size_t>(k) + steps) % 2 * nt + ut] = r.drifts[steps];
         rate_before = rate;
-        ++two_step_sweeps_;
-        ++k;  // with the loop's ++k: the next iteration is step c
+        ++sweeps_;
+        swept_steps_ += static_cast<std::int64_t>(steps);
+        k += static_cast<std::int64_t>(steps) - 1;  // with the loop's ++k: the next iteration is the step after
         continue;
       }
     }
@@ -304,54 +324,43 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
   }
 }
 
-// The tasks of two_step_schedule, with what each does: a loop adds its band's forces; a
-// pass adds the halo of its band (PairForces::fold_band: its forces are then complete),
-// kicks and drifts it, and (pass b) clears its forces for step b's loop. Step a's forces are
-// cleared band by band just before the loop that first adds to them.
-Simulation::SweepSums Simulation::two_step_sweep(const LeesEdwardsBox& box_a, const LeesEdwardsBox& box_b,
-                                                 const LeesEdwardsBox& box_c, double rate, const ForceRequest& req_a,
-                                                 const ForceRequest& req_b) {
+// The tasks of sweep_schedule, with what each does: a loop adds its band's forces; a pass
+// adds the halo of its band (PairForces::fold_band: its forces are then complete), kicks and
+// drifts it, and clears its forces for the next step's loop. Step 0's forces are cleared band
+// by band just before the loop that first adds to them.
+void Simulation::band_sweep(const std::vector<LeesEdwardsBox>& boxes, double rate, const ForceRequest& req,
+                            SweepSums& out) {
   const double dt = params_.dt;
   const SecondKick kick{0.5 * dt, rate};
-  const std::size_t nb = forces_.band_count(), last = nb - 1;
+  const std::size_t steps = boxes.size() - 1, nb = forces_.band_count(), last = nb - 1;
   if (sweep_layout_ != list_.layout_version() || sweep_bands_ != nb) {
-    sweep_order_ = two_step_schedule(nb);
+    sweep_orders_.assign(PairForces::kMaxSweepSteps + 1, {});
     sweep_layout_ = list_.layout_version();
     sweep_bands_ = nb;
   }
-  band_drift_.assign(2 * nb, {});
+  std::vector<SweepTask>& order = sweep_orders_[steps];
+  if (order.empty()) order = sweep_schedule(nb, steps, forces_.halo_bands());
+  band_drift_.assign((steps + 1) * nb, {});
   forces_.clear_band(0, p_);
   forces_.clear_band(1, p_);
   forces_.clear_band(last, p_);
-  for (const SweepTask& task : sweep_order_) {
-    const std::size_t k = task.band, b = forces_.band_begin(k), e = forces_.band_end(k);
-    switch (task.stage) {
-      case SweepStage::loop_a:
-        if (k >= 1 && k + 1 < last) forces_.clear_band(k + 1, p_);
-        forces_.band_loop(k, p_, list_, box_a, params_.contact, req_a, 0);
-        break;
-      case SweepStage::pass_b:
-        forces_.fold_band(k, p_);
-        sllod_kick_drift_rows(p_, box_b, dt, rate, b, e, band_drift_[k], &kick);
-        forces_.clear_band(k, p_);
-        break;
-      case SweepStage::loop_b:
-        forces_.band_loop(k, p_, list_, box_b, params_.contact, req_b, 1);
-        break;
-      case SweepStage::pass_c:
-        forces_.fold_band(k, p_);
-        sllod_kick_drift_rows(p_, box_c, dt, rate, b, e, band_drift_[nb + k], &kick);
-        break;
+  for (const SweepTask& task : order) {
+    const std::size_t k = task.band, s = task.stage / 2;
+    if (task.stage % 2 == 0) {
+      if (s == 0 && k >= 1 && k + 1 < last) forces_.clear_band(k + 1, p_);
+      forces_.band_loop(k, p_, list_, boxes[s], params_.contact, req, static_cast<int>(s));
+    } else {  // the pass of step s + 1
+      forces_.fold_band(k, p_);
+      sllod_kick_drift_rows(p_, boxes[s + 1], dt, rate, forces_.band_begin(k), forces_.band_end(k),
+                            band_drift_[(s + 1) * nb + k], &kick);
+      if (s + 1 < steps) forces_.clear_band(k, p_);
     }
   }
-  SweepSums r;
-  r.loop_a = forces_.close_bands(0);
-  r.loop_b = forces_.close_bands(1);
-  for (std::size_t k = 0; k < nb; ++k) {
-    add_drift(r.pass_b, band_drift_[k]);
-    add_drift(r.pass_c, band_drift_[nb + k]);
-  }
-  return r;
+  out.loops.resize(steps);
+  for (std::size_t s = 0; s < steps; ++s) out.loops[s] = forces_.close_bands(static_cast<int>(s));
+  out.drifts.assign(steps + 1, {});
+  for (std::size_t s = 1; s <= steps; ++s)
+    for (std::size_t k = 0; k < nb; ++k) add_drift(out.drifts[s], band_drift_[s * nb + k]);
 }
 
 void Simulation::sllod_step(double rate, bool observe) { sllod_steps(rate, 1, observe); }

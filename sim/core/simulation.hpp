@@ -8,7 +8,7 @@
 #include "sim/contact/pair_forces.hpp"
 #include "sim/core/box.hpp"
 #include "sim/core/particles.hpp"
-#include "sim/core/two_step_sweep.hpp"
+#include "sim/core/band_sweep.hpp"
 #include "sim/neighbor/neighbor_list.hpp"
 #include "sim/integrate/sllod.hpp"
 
@@ -19,9 +19,11 @@ struct SimulationParams {
   double dt = 0.05;
   double skin = 0.2;
   int threads = 1;
-  // One thread: take two steps per sweep over the bands where the speed bound allows
-  // (Simulation::sllod_steps; the same bits as without).
-  bool two_step_sweeps = true;
+  // One thread: take up to sweep_steps (2 .. PairForces::kMaxSweepSteps) steps per sweep over
+  // the bands where the speed bounds allow (Simulation::sllod_steps; the same bits as
+  // without); band_sweeps = false: one step per pass.
+  bool band_sweeps = true;
+  int sweep_steps = static_cast<int>(PairForces::kMaxSweepSteps);
 };
 
 class Simulation {
@@ -99,8 +101,10 @@ class Simulation {
   double displacement_bound() const;
   // How many sllod_steps measured the displacement from the positions (for the benchmark).
   std::int64_t displacement_measurements() const { return displacement_measurements_; }
-  // How many two-step sweeps sllod_steps made (for the benchmark and the tests).
-  std::int64_t two_step_sweeps() const { return two_step_sweeps_; }
+  // How many sweeps sllod_steps made, and how many steps they took (for the benchmark and the
+  // tests).
+  std::int64_t sweeps() const { return sweeps_; }
+  std::int64_t swept_steps() const { return swept_steps_; }
 
  private:
   void rebuild_if_due(bool trust_bound);
@@ -123,19 +127,23 @@ class Simulation {
   // The rows of thread t in a stretch of SLLOD steps (kTeam: inside sllod_steps' region).
   template <bool kTeam>
   void stretch_rows(int t, const Stretch& run, class TeamBarrier* barrier, class TeamFlags* loops_done);
-  // Steps a and b = a + 1 of a one-thread stretch and the first pass of c = b + 1 as one sweep
-  // over the bands (sim/core/two_step_sweep.hpp), boxes and requests of a and b given.
+  // Steps 0 .. m - 1 of a sweep of a one-thread stretch and the first pass of step m, over the
+  // bands (sim/core/band_sweep.hpp): boxes[s] is step s's (boxes[m] the one the pass of step m
+  // drifts in), req the request of every loop. loops[s] are the sums of step s's loop, drifts[s]
+  // those of step s's pass (s >= 1).
   struct SweepSums {
-    ContactSums loop_a, loop_b;
-    DriftSums pass_b, pass_c;
+    std::vector<ContactSums> loops;
+    std::vector<DriftSums> drifts;
   };
-  SweepSums two_step_sweep(const LeesEdwardsBox& box_a, const LeesEdwardsBox& box_b, const LeesEdwardsBox& box_c,
-                           double rate, const ForceRequest& req_a, const ForceRequest& req_b);
-  std::vector<SweepTask> sweep_order_;
+  void band_sweep(const std::vector<LeesEdwardsBox>& boxes, double rate, const ForceRequest& req, SweepSums& out);
+  std::vector<std::vector<SweepTask>> sweep_orders_;  // by steps per sweep
   std::uint64_t sweep_layout_ = 0;
   std::size_t sweep_bands_ = 0;
-  std::vector<DriftSums> band_drift_;  // per-band sums of the sweep's passes b and c
-  std::int64_t two_step_sweeps_ = 0;
+  std::vector<DriftSums> band_drift_;  // per-band sums of the sweep's passes
+  SweepSums sweep_sums_;
+  std::vector<LeesEdwardsBox> sweep_boxes_;
+  std::vector<double> sweep_strains_;
+  std::int64_t sweeps_ = 0, swept_steps_ = 0;
   Particles p_;
   LeesEdwardsBox box_;
   SimulationParams params_;

@@ -1,7 +1,9 @@
 // An upper bound of the largest peculiar speed after the next SLLOD drift, known before the
-// step's forces are computed: what lets Simulation's one-thread two-step sweeps compute the
-// forces of a step before the largest speed of its drift (and so the skin criterion,
+// step's forces are computed: what lets Simulation's one-thread sweeps compute the forces of
+// a step before the largest speed of its drift (and so the skin criterion,
 // neighbor_list.cpp) is known. Step k's drift has been done; the bound is for step k + 1's.
+// A sweep of several steps chains the bounds: step k + 2's from step k's bounds on its force
+// (contact_force_bound) and on the speed of step k + 1 (next_speed_bound), and so on.
 //
 // With v the largest |u| of a drift and F the largest force on one grain:
 //   * two half kicks (with the SLLOD term -rate u_y, each over dt/2) give
@@ -30,5 +32,10 @@ struct SpeedBoundInputs {
 };
 
 double next_speed_bound(const SpeedBoundInputs& in, const ContactParams& law);
+
+// The bound on the largest |F| of one contact at step k (|F| <= (1 + mu) |f_n|, with the
+// bound on |f_n| above), from the same inputs: the force_before of the bound for step k + 2,
+// whose speed_now is next_speed_bound's for step k + 1 (a sweep of several steps chains them).
+double contact_force_bound(const SpeedBoundInputs& in, const ContactParams& law);
 
 }  // namespace granular

@@ -52,7 +52,7 @@ class NeighborList {
   // Changes whenever the rows or partners change (build, restore, import): for caches of the layout.
   std::uint64_t layout_version() const { return layout_version_; }
   double skin() const { return skin_; }
-  // Bands of rows for the one-thread force loop and its two-step sweeps (PairForces,
+  // Bands of rows for the one-thread force loop and its sweeps (PairForces,
   // Simulation): consecutive cell rows of the last build, at least kBandRows rows each but the
   // last, as row offsets (bands() .size() - 1 bands). The rows are sorted by cell row, so the
   // partners of a band lie in it and the next band; those of band 0 also in the last band
