@@ -27,7 +27,9 @@ inline void expect_same_state(const Simulation& a, const Simulation& b, bool bou
   EXPECT_EQ(a.strain, b.strain);
   EXPECT_EQ(a.box().offset, b.box().offset);
   EXPECT_EQ(a.step, b.step);
-  if (bound) EXPECT_EQ(a.displacement_bound(), b.displacement_bound());
+  if (bound) {
+    EXPECT_EQ(a.displacement_bound(), b.displacement_bound());
+  }
   EXPECT_EQ(a.neighbors().tangential_displacement(), b.neighbors().tangential_displacement());
 }
 
