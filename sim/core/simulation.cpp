@@ -199,6 +199,17 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
       // as single steps, in the same order within each band: the same bits.
       const std::size_t nb = forces_.band_count();
       std::size_t steps = 0;  // of the sweep: 0 (none) or 2 .. sweep_steps
+      // The boxes and strains that single steps reach (step s's at s): probed below, and kept
+      // for the sweep.
+      std::vector<LeesEdwardsBox>& boxes = sweep_boxes_;
+      std::vector<double>& strains = sweep_strains_;
+      boxes.assign(1, box);
+      strains.assign(1, strain_now);
+      auto add_step = [&]() {
+        boxes.push_back(boxes.back());
+        boxes.back().shear_by(rate * dt);
+        strains.push_back(strains.back() + rate * dt);
+      };
       if (params_.band_sweeps && !feedback && have_before && forces_.banded() && nb >= kSweepBands &&
           std::isfinite(bound)) {
         const auto most = std::min({static_cast<std::size_t>(std::max(params_.sweep_steps, 0)),
@@ -213,14 +224,12 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
         in.dt = dt;
         in.max_diameter = criterion.max_diameter;
         in.skin = criterion.skin;
-        LeesEdwardsBox box_s = box;
-        double strain_s = strain_now, worst = bound;
+        double worst = bound;
         for (std::size_t s = 1; s < most; ++s) {  // may step s's loop run in the sweep?
-          box_s.shear_by(rate * dt);
-          strain_s += rate * dt;
+          add_step();
           const double v = next_speed_bound(in, params_.contact);
-          worst = advance_bound(worst, v * v, dt, rate, box_s);
-          if (criterion.due(worst * worst, strain_s)) break;
+          worst = advance_bound(worst, v * v, dt, rate, boxes[s]);
+          if (criterion.due(worst * worst, strains[s])) break;
           steps = s + 1;
           const double f = contact_force_bound(in, params_.contact);  // step s - 1's, for step s + 1
           in.speed_before = in.speed_now;
@@ -229,17 +238,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
         }
       }
       if (steps >= 2) {
-        std::vector<LeesEdwardsBox>& boxes = sweep_boxes_;
-        std::vector<double>& strains = sweep_strains_;
-        strains.resize(steps + 1);
-        boxes.assign(1, box);
-        strains[0] = strain_now;
-        for (std::size_t s = 1; s <= steps; ++s) {  // the boxes and strains single steps reach
-          boxes.push_back(boxes.back());
-          boxes.back().shear_by(rate * dt);
-          strains[s] = strains[s - 1];
-          strains[s] += rate * dt;
-        }
+        if (boxes.size() == steps) add_step();  // the box of the sweep's last pass (step `steps`)
         SweepSums& r = sweep_sums_;
         band_sweep(boxes, rate, req, r);
         if (track_energy) {  // as books() for each step

@@ -39,11 +39,11 @@ bool NeighborList::RebuildCriterion::due(double max_disp2, double strain) const 
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  const std::size_t ints = 2 * (band_.capacity() + cell_row_start_.capacity()) + start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
+  const std::size_t ints = start_.capacity() + partner_.capacity() + owner_.capacity() + old_start_.capacity() +
                            prev_start_.capacity() + prev_partner_.capacity() +
                            old_partner_id_.capacity() + cell_of_.capacity() + cell_start_.capacity() +
                            order_.capacity() + index_of_id_.capacity() + candidates_.capacity();
-  return ints * sizeof(std::int32_t) +
+  return ints * sizeof(std::int32_t) + (band_.capacity() + cell_row_start_.capacity()) * sizeof(std::size_t) +
          (tangential_displacement_.capacity() + old_ut_.capacity() + prev_ut_.capacity()) * sizeof(double);
 }
 
