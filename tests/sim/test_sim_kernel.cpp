@@ -134,8 +134,8 @@ TEST_P(KernelVersusReference, ForcesTorquesVirialAndHistoryAgree) {
 }
 
 // N = 24 uses the brute-force path of the list builder (fewer than 4 cells a side), N = 600
-// the cell list, N = 2000 also the one-thread loop by bands (7 bands, halos for band 1 and the
-// last band); strains give offsets 0, 0.3 L, 0.5 L and 0.25 L.
+// the cell list, N = 2000 also the one-thread loop by bands (7 bands, halos for bands 1-3 and
+// the last band); strains give offsets 0, 0.3 L, 0.5 L and 0.25 L.
 INSTANTIATE_TEST_SUITE_P(RandomDense, KernelVersusReference,
                          ::testing::Combine(::testing::Values(24, 600, 2000), ::testing::Values(0.0, 0.3, 0.5, 17.25)));
 
