@@ -1,6 +1,6 @@
 // Half Verlet list with a skin, built from a cell list that knows the Lees-Edwards offset.
 // Each slot (i, j), i < j in memory order, carries the contact's tangential displacement
-// u_t; on a rebuild the history is carried over by matching partner ids.
+// u_t; on a rebuild the history follows the grains by row (by ids only after import_history).
 //
 // Every build also sorts particles by cell (ties by id), so the memory order, the list and
 // hence the force summation order are a pure function of positions and ids: a run restarted
