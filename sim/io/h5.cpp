@@ -150,7 +150,19 @@ bool Location::attr_is_string(const std::string& name) const {
 namespace {
 void write_attr(const Location& loc, const std::string& name, hid_t type, hid_t space,
                 const void* data) {
-  if (H5Aexists(loc.id(), name.c_str()) > 0) H5Adelete(loc.id(), name.c_str());
+  if (H5Aexists(loc.id(), name.c_str()) > 0) {
+    // A number of the same type and count is rewritten where it lies (a checkpoint's
+    // attributes, every commit): no object-header churn in a file appended in place.
+    Handle old(H5Aopen(loc.id(), name.c_str(), H5P_DEFAULT), H5Aclose);
+    Handle ot(H5Aget_type(old.get()), H5Tclose), os(H5Aget_space(old.get()), H5Sclose);
+    if (H5Tget_class(ot.get()) != H5T_STRING && H5Tequal(ot.get(), type) > 0 &&
+        H5Sget_simple_extent_npoints(os.get()) == H5Sget_simple_extent_npoints(space)) {
+      if (H5Awrite(old.get(), type, data) < 0) throw Error(loc.file(), loc.path() + "@" + name, "cannot write attribute");
+      return;
+    }
+    old.reset();
+    H5Adelete(loc.id(), name.c_str());
+  }
   Handle a(H5Acreate2(loc.id(), name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!a || H5Awrite(a.get(), type, data) < 0)
     throw Error(loc.file(), loc.path() + "@" + name, "cannot write attribute");
@@ -164,6 +176,9 @@ Handle string_type(std::size_t) {
 }  // namespace
 
 void Location::attr(const std::string& name, const std::string& value) const {
+  // An unchanged text (a checkpoint's format, every commit) is left as it is: rewriting a
+  // variable-length string leaves its old global-heap object behind in the file.
+  if (has_attr(name) && attr_is_string(name) && attr_string(name) == value) return;
   Handle t = string_type(value.size());
   Handle s(H5Screate(H5S_SCALAR), H5Sclose);
   const char* p = value.c_str();
@@ -247,7 +262,22 @@ std::int64_t Location::attr_int(const std::string& name) const {
 
 void Location::write_raw(const std::string& name, hid_t memtype, const void* data,
                          const std::vector<hsize_t>& shape) const {
-  if (exists(name)) H5Ldelete(id(), name.c_str(), H5P_DEFAULT);
+  if (exists(name)) {
+    // Same shape and type (a checkpoint's arrays, every commit): overwritten where it lies,
+    // so a file appended in place does not grow by a checkpoint per commit.
+    Handle old(H5Dopen2(id(), name.c_str(), H5P_DEFAULT), H5Dclose);
+    if (old && product(shape) > 0 && shape == this->shape(name)) {
+      Handle ot(H5Dget_type(old.get()), H5Tclose);
+      if (H5Tget_class(ot.get()) != H5T_STRING && H5Tget_class(ot.get()) == H5Tget_class(memtype) &&
+          H5Tget_size(ot.get()) == H5Tget_size(memtype)) {
+        if (H5Dwrite(old.get(), memtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)
+          throw Error(file_, child_path(name), "cannot write dataset");
+        return;
+      }
+    }
+    old.reset();
+    H5Ldelete(id(), name.c_str(), H5P_DEFAULT);
+  }
   Handle space(shape.empty() ? H5Screate(H5S_SCALAR)
                              : H5Screate_simple(static_cast<int>(shape.size()), shape.data(), nullptr),
                H5Sclose);

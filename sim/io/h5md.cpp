@@ -1,6 +1,7 @@
 #include "h5md.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -83,6 +84,8 @@ std::size_t prefix_length(const Error& e) {
 
 }  // namespace
 
+void (*Writer::commit_stage_hook)(const char*) = nullptr;
+
 Writer::Writer(std::string path, FileHeader header) : path_(std::move(path)) {
   for (const auto& s : header.series) series_names_.push_back(s.name);
   header_ = std::move(header);
@@ -91,22 +94,30 @@ Writer::Writer(std::string path, FileHeader header) : path_(std::move(path)) {
 Writer::Writer(std::string path) : path_(std::move(path)) {
   Reader r(path_);
   series_names_ = r.series_names();
+  // A spare left by a kill may be half written: the first commit copies PATH afresh.
+  std::error_code ec;
+  fs::remove(path_ + ".tmp", ec);
+}
+
+Writer::~Writer() {
+  std::error_code ec;
+  fs::remove(path_ + ".tmp", ec);
 }
 
 void Writer::add_series(std::int64_t step, double time, const std::vector<double>& values) {
   if (values.size() != series_names_.size())
     throw Error(path_, "observables", "series row has the wrong number of values");
-  series_step_.push_back(step);
-  series_time_.push_back(time);
-  series_values_.insert(series_values_.end(), values.begin(), values.end());
+  pending_.series_step.push_back(step);
+  pending_.series_time.push_back(time);
+  pending_.series_values.insert(pending_.series_values.end(), values.begin(), values.end());
 }
 
-void Writer::add_frame(const Frame& frame) { frames_.push_back(frame); }
-void Writer::set_checkpoint(Checkpoint checkpoint) { checkpoint_ = std::move(checkpoint); }
-void Writer::set_table(const std::string& name, Table table) { tables_[name] = std::move(table); }
+void Writer::add_frame(const Frame& frame) { pending_.frames.push_back(frame); }
+void Writer::set_checkpoint(Checkpoint checkpoint) { pending_.checkpoint = std::move(checkpoint); }
+void Writer::set_table(const std::string& name, Table table) { pending_.tables[name] = std::move(table); }
 void Writer::set_attrs(const std::string& group, const std::map<std::string, double>& numbers,
                        const std::map<std::string, std::string>& strings) {
-  auto& a = attrs_[group];
+  auto& a = pending_.attrs[group];
   for (const auto& [k, v] : numbers) a.first[k] = v;
   for (const auto& [k, v] : strings) a.second[k] = v;
 }
@@ -167,107 +178,180 @@ void Writer::create_layout(const Location& root) const {
   for (const auto& [k, v] : h.run_strings) run.attr(k, v);
 }
 
+namespace {
+
+void write_series(const Location& root, const std::vector<std::string>& names, const Writer::Batch& b) {
+  if (b.series_step.empty()) return;
+  Location obs = root.group("observables");
+  const std::size_t rows = b.series_step.size(), cols = names.size();
+  std::vector<double> column(rows);
+  for (std::size_t c = 0; c < cols; ++c) {
+    Location g = obs.group(names[c]);
+    for (std::size_t r = 0; r < rows; ++r) column[r] = b.series_values[r * cols + c];
+    g.append("step", b.series_step.data(), rows, 1);
+    g.append("time", b.series_time.data(), rows, 1);
+    g.append("value", column.data(), rows, 1);
+  }
+}
+
+void write_frames(const Location& root, const std::string& path, const std::vector<Frame>& frames) {
+  if (frames.empty()) return;
+  Location all = root.group(kParticles);
+  Location le = root.group(kLeesEdwards);
+  const hsize_t n = rows_of(all, "id");
+  for (const Frame& f : frames) {
+    if (f.size() != n || f.position.size() != 2 * n || f.velocity.size() != 2 * n)
+      throw Error(path, "particles/all", "frame has the wrong particle count");
+    append_element(all, "position", f.step, f.time, f.position.data(), 2 * n);
+    append_element(all, "velocity", f.step, f.time, f.velocity.data(), 2 * n);
+    append_element(all, "angular_velocity", f.step, f.time, f.angular_velocity.data(), n);
+    const std::int64_t direction = 0, normal = 1;  // flow along x, gradient along y
+    append_element(le, "offset", f.step, f.time, &f.lees_edwards_offset, 1);
+    append_element(le, "direction", f.step, f.time, &direction, 1);
+    append_element(le, "normal", f.step, f.time, &normal, 1);
+    append_element(le, "strain", f.step, f.time, &f.strain, 1);
+    append_element(le, "shear_rate", f.step, f.time, &f.shear_rate, 1);
+  }
+}
+
+void write_checkpoint(const Location& root, const Checkpoint& cp) {
+  // Kept group: datasets of an unchanged shape are overwritten where they lie (h5::Location::
+  // write), so the file does not grow by a checkpoint per commit.
+  Location c = root.require_group("checkpoint");
+  for (const auto& name : c.children())
+    if (!cp.real.count(name) && !cp.integer.count(name)) H5Ldelete(c.id(), name.c_str(), H5P_DEFAULT);
+  for (const auto& name : c.attr_names())
+    if (!cp.scalar.count(name) && !cp.text.count(name)) H5Adelete(c.id(), name.c_str());
+  for (const auto& [k, v] : cp.real) c.write(k, v, {v.size()});
+  for (const auto& [k, v] : cp.integer) c.write(k, v, {v.size()});
+  for (const auto& [k, v] : cp.scalar) c.attr(k, v);
+  for (const auto& [k, v] : cp.text) c.attr(k, v);
+}
+
+void stage(const char* name) {
+  if (Writer::commit_stage_hook) Writer::commit_stage_hook(name);
+}
+
+// Swaps the two names atomically; false where that fails (then nothing moved).
+bool exchange(const std::string& a, const std::string& b) {
+#ifdef RENAME_EXCHANGE
+  // Any refusal (EINVAL: a file system without it) falls back to a rename, which reports.
+  return ::renameat2(AT_FDCWD, a.c_str(), AT_FDCWD, b.c_str(), RENAME_EXCHANGE) == 0;
+#else
+  (void)a;
+  (void)b;
+  return false;
+#endif
+}
+
+// True if no other process holds `path` open through HDF5 (which takes a shared flock for
+// reading): only then may the spare be written in place under nobody's feet.
+bool nobody_reading(const std::string& path) {
+  int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return false;
+  const bool free = ::flock(fd, LOCK_EX | LOCK_NB) == 0;
+  if (free) ::flock(fd, LOCK_UN);
+  ::close(fd);
+  return free;
+}
+
+}  // namespace
+
+void Writer::write_batch(const Location& root, const Batch& b, bool with_checkpoint) const {
+  write_series(root, series_names_, b);
+  write_frames(root, path_, b.frames);
+  if (with_checkpoint && b.checkpoint) write_checkpoint(root, *b.checkpoint);
+  for (const auto& [name, table] : b.tables) {
+    if (root.exists(name)) H5Ldelete(root.id(), name.c_str(), H5P_DEFAULT);
+    Location g = root.require_group(name);
+    for (const auto& [col, v] : table.columns) {
+      g.write(col, v, {v.size()});
+      auto u = table.units.find(col);
+      if (u != table.units.end()) open_dataset(g, col).attr("unit", u->second);
+    }
+  }
+  for (const auto& [group, a] : b.attrs) {
+    Location g = root.require_group(group);
+    for (const auto& [k, v] : a.first) g.attr(k, v);
+    for (const auto& [k, v] : a.second) g.attr(k, v);
+  }
+}
+
+// The spare, brought up to PATH's last commit: in place if it is one commit behind and
+// nobody reads it, else a fresh copy of PATH (a new inode: a reader of the old one keeps it).
+Location Writer::open_spare(const std::string& spare) {
+  if (spare_valid_ && nobody_reading(spare)) {
+    try {
+      Location root = h5::open_file(spare, h5::Mode::read_write);
+      write_batch(root, previous_, !pending_.checkpoint);
+      return root;
+    } catch (const Error&) {
+      // Opened but not caught up (e.g. HDF5's own lock refused it): copy instead.
+    }
+  }
+  std::error_code ec;
+  fs::remove(spare, ec);
+  fs::copy_file(path_, spare, fs::copy_options::overwrite_existing, ec);
+  if (ec) throw Error(path_, "", "cannot copy to " + spare + " for an atomic commit: " + ec.message());
+  ++full_copies_;
+  return h5::open_file(spare, h5::Mode::read_write);
+}
+
 void Writer::commit() {
-  const std::string tmp = path_ + ".tmp";
+  const std::string spare = path_ + ".tmp";
   std::error_code ec;
   // Whatever fails below (disk full, file size limit, unwritable directory), PATH keeps its
-  // last commit and the partial PATH.tmp is removed.
+  // last commit and the partial spare is removed.
   errno = 0;
+  const bool created = header_.has_value();
   try {
-    if (header_) {
-      fs::remove(tmp, ec);
-      Location root = h5::open_file(tmp, h5::Mode::create);
-      create_layout(root);
-      if (H5Fflush(root.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(tmp, "", "cannot write (disk full?)");
+    stage("begin");
+    std::optional<Location> root;
+    if (created) {
+      fs::remove(spare, ec);
+      root.emplace(h5::open_file(spare, h5::Mode::create));
+      create_layout(*root);
+      if (H5Fflush(root->id(), H5F_SCOPE_GLOBAL) < 0) throw Error(spare, "", "cannot write (disk full?)");
     } else {
-      fs::copy_file(path_, tmp, fs::copy_options::overwrite_existing, ec);
-      if (ec) throw Error(path_, "", "cannot copy to " + tmp + " for an atomic commit: " + ec.message());
+      root.emplace(open_spare(spare));
     }
-    Location root = h5::open_file(tmp, h5::Mode::read_write);
-    if (!series_step_.empty()) {
-      Location obs = root.group("observables");
-      const std::size_t rows = series_step_.size(), cols = series_names_.size();
-      std::vector<double> column(rows);
-      for (std::size_t c = 0; c < cols; ++c) {
-        Location g = obs.group(series_names_[c]);
-        for (std::size_t r = 0; r < rows; ++r) column[r] = series_values_[r * cols + c];
-        g.append("step", series_step_.data(), rows, 1);
-        g.append("time", series_time_.data(), rows, 1);
-        g.append("value", column.data(), rows, 1);
-      }
-    }
-    if (!frames_.empty()) {
-      Location all = root.group(kParticles);
-      Location le = root.group(kLeesEdwards);
-      const hsize_t n = rows_of(all, "id");
-      for (const Frame& f : frames_) {
-        if (f.size() != n || f.position.size() != 2 * n || f.velocity.size() != 2 * n)
-          throw Error(path_, "particles/all", "frame has the wrong particle count");
-        append_element(all, "position", f.step, f.time, f.position.data(), 2 * n);
-        append_element(all, "velocity", f.step, f.time, f.velocity.data(), 2 * n);
-        append_element(all, "angular_velocity", f.step, f.time, f.angular_velocity.data(), n);
-        const std::int64_t direction = 0, normal = 1;  // flow along x, gradient along y
-        append_element(le, "offset", f.step, f.time, &f.lees_edwards_offset, 1);
-        append_element(le, "direction", f.step, f.time, &direction, 1);
-        append_element(le, "normal", f.step, f.time, &normal, 1);
-        append_element(le, "strain", f.step, f.time, &f.strain, 1);
-        append_element(le, "shear_rate", f.step, f.time, &f.shear_rate, 1);
-      }
-    }
-    if (checkpoint_) {
-      if (root.exists("checkpoint")) H5Ldelete(root.id(), "checkpoint", H5P_DEFAULT);
-      Location c = root.require_group("checkpoint");
-      for (const auto& [k, v] : checkpoint_->real) c.write(k, v, {v.size()});
-      for (const auto& [k, v] : checkpoint_->integer) c.write(k, v, {v.size()});
-      for (const auto& [k, v] : checkpoint_->scalar) c.attr(k, v);
-      for (const auto& [k, v] : checkpoint_->text) c.attr(k, v);
-    }
-    for (const auto& [name, table] : tables_) {
-      if (root.exists(name)) H5Ldelete(root.id(), name.c_str(), H5P_DEFAULT);
-      Location g = root.require_group(name);
-      for (const auto& [col, v] : table.columns) {
-        g.write(col, v, {v.size()});
-        auto u = table.units.find(col);
-        if (u != table.units.end()) open_dataset(g, col).attr("unit", u->second);
-      }
-    }
-    for (const auto& [group, a] : attrs_) {
-      Location g = root.require_group(group);
-      for (const auto& [k, v] : a.first) g.attr(k, v);
-      for (const auto& [k, v] : a.second) g.attr(k, v);
-    }
-    if (H5Fflush(root.id(), H5F_SCOPE_GLOBAL) < 0) throw Error(tmp, "", "cannot flush (disk full?)");
-    root = Location(tmp, "/", h5::Handle());  // closes the file before it is checked
-    // Only a file that reads back is renamed over the last commit.
-    Reader check(tmp);
-    if (!fsync_path(tmp, false)) throw Error(tmp, "", "cannot sync to disk");
+    stage("caught_up");
+    write_batch(*root, pending_, true);
+    stage("appended");
+    if (H5Fflush(root->id(), H5F_SCOPE_GLOBAL) < 0) throw Error(spare, "", "cannot flush (disk full?)");
+    root.reset();  // closes the file before it is checked
+    // Only a file that reads back replaces the last commit.
+    Reader check(spare);
+    if (!fsync_path(spare, false)) throw Error(spare, "", "cannot sync to disk");
+    stage("synced");
   } catch (const Error& e) {
     const int err = errno;  // the system's reason, from the write() inside HDF5
-    fs::remove(tmp, ec);
+    fs::remove(spare, ec);
+    spare_valid_ = false;
     const bool disk = err == ENOSPC || err == EFBIG || err == EDQUOT || err == EACCES || err == EROFS || err == EIO;
     const std::string what = e.what();
     if (disk && what.find(std::strerror(err)) == std::string::npos)
       throw Error(e.file(), e.object(), what.substr(std::min(what.size(), prefix_length(e))) + ": " + std::strerror(err));
     throw;
   } catch (...) {
-    fs::remove(tmp, ec);
+    fs::remove(spare, ec);
+    spare_valid_ = false;
     throw;
   }
-  if (std::rename(tmp.c_str(), path_.c_str()) != 0) {
+  // A new file has no old commit to keep as the spare; elsewhere the old commit becomes it.
+  spare_valid_ = !created && exchange(spare, path_);
+  if (!spare_valid_ && std::rename(spare.c_str(), path_.c_str()) != 0) {
     std::string why = std::strerror(errno);
-    fs::remove(tmp, ec);
+    fs::remove(spare, ec);
     throw Error(path_, "", "cannot replace file: " + why);
   }
+  stage("exchanged");
   fs::path parent = fs::path(path_).parent_path();
   fsync_path(parent.empty() ? "." : parent.string(), true);
   header_.reset();
-  series_step_.clear();
-  series_time_.clear();
-  series_values_.clear();
-  frames_.clear();
-  checkpoint_.reset();
-  tables_.clear();
-  attrs_.clear();
+  previous_ = std::move(pending_);
+  pending_ = Batch();
+  stage("done");
 }
 
 // ----------------------------------------------------------------------------------------

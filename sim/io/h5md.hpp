@@ -73,15 +73,23 @@ struct Table {
   std::map<std::string, std::string> units;
 };
 
-// Appends to an H5MD file in atomic commits: each commit copies the file to PATH.tmp,
-// appends the buffered rows and frames, replaces the checkpoint, and renames PATH.tmp over
-// PATH. A process killed at any moment leaves PATH as it was after the last commit.
+// Appends to an H5MD file in commits that cost their own size (docs/FORMAT.md, "Commits").
+// The file at PATH is never written in place: a spare copy PATH.tmp, one commit behind, gets
+// the previous commit's and this commit's rows and frames appended in place, is flushed,
+// read back and synced, and is then swapped with PATH in one atomic exchange (renameat2).
+// A process killed at any moment leaves PATH as it was after its last commit; PATH.tmp is
+// then stale and is removed on resume. Where the spare cannot be used (the file system has
+// no exchange, a reader holds the spare open, a commit failed) the commit copies PATH whole.
 class Writer {
  public:
   // Starts a new file; nothing exists at `path` until the first commit.
   Writer(std::string path, FileHeader header);
   // Continues an existing file (resume after a kill); its layout must match.
   explicit Writer(std::string path);
+  // Removes the spare: only PATH is kept.
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
 
   void add_series(std::int64_t step, double time, const std::vector<double>& values);
   void add_frame(const Frame& frame);
@@ -92,18 +100,35 @@ class Writer {
   void commit();
   const std::string& path() const { return path_; }
   std::size_t series_count() const { return series_names_.size(); }
+  // Commits that had to copy the whole file (the first after creation or resume, and any
+  // where the spare could not be used): a measure of output cost that is not a timing.
+  std::size_t full_copies() const { return full_copies_; }
+
+  // Test hook: called at each stage of a commit ("begin", "caught_up", "appended",
+  // "synced", "exchanged", "done"), so a test can SIGKILL a child at a stage it chooses.
+  static void (*commit_stage_hook)(const char* stage);
+
+  // What one commit adds to the file.
+  struct Batch {
+    std::vector<std::int64_t> series_step;
+    std::vector<double> series_time, series_values;
+    std::vector<Frame> frames;
+    std::optional<Checkpoint> checkpoint;
+    std::map<std::string, Table> tables;
+    std::map<std::string, std::pair<std::map<std::string, double>, std::map<std::string, std::string>>> attrs;
+  };
 
  private:
   void create_layout(const h5::Location& root) const;
+  void write_batch(const h5::Location& root, const Batch& b, bool with_checkpoint) const;
+  h5::Location open_spare(const std::string& spare);
   std::string path_;
   std::optional<FileHeader> header_;  // set until the file is first created
   std::vector<std::string> series_names_;
-  std::vector<std::int64_t> series_step_;
-  std::vector<double> series_time_, series_values_;
-  std::vector<Frame> frames_;
-  std::optional<Checkpoint> checkpoint_;
-  std::map<std::string, Table> tables_;
-  std::map<std::string, std::pair<std::map<std::string, double>, std::map<std::string, std::string>>> attrs_;
+  Batch pending_;   // added since the last commit
+  Batch previous_;  // the last commit's: the spare lacks it
+  bool spare_valid_ = false;  // PATH.tmp holds PATH's content less previous_
+  std::size_t full_copies_ = 0;
 };
 
 // Reads and validates an H5MD file of this toolkit; errors name the file and dataset.
