@@ -9,7 +9,7 @@ gtest_discover_tests(test_restart PROPERTIES LABELS "io;physics")
 # Commits that cost their own size (issue 27): counted, killed at every stage, an open reader.
 add_executable(test_commit_cost test_commit_cost.cpp)
 target_link_libraries(test_commit_cost granular_h5md granular_test_main)
-gtest_discover_tests(test_commit_cost PROPERTIES LABELS "io")
+gtest_discover_tests(test_commit_cost PROPERTIES LABELS "io" ENVIRONMENT HDF5_USE_FILE_LOCKING=FALSE)
 
 # `granular run` with snapshots on, SIGKILLed after observed commits; an old-format file.
 add_executable(test_commit_kill test_commit_kill.cpp)

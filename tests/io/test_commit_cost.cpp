@@ -4,7 +4,9 @@
 // whole file, what a kill at each stage of a commit leaves, and that an open reader's file
 // is never written under it.
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -180,9 +182,11 @@ INSTANTIATE_TEST_SUITE_P(Stages, KillAtStage,
 
 // A reader that holds the file open across two commits keeps reading the commit it opened:
 // the spare it becomes after the next exchange is copied afresh, never written under it.
-// The writer runs with HDF5's own locking off (as on many clusters), so the writer's own
-// check is what protects the reader.
+// HDF5's own locking is off in this program (ctest sets HDF5_USE_FILE_LOCKING=FALSE), so
+// the writer's own check of the shared flock that a reader's HDF5 takes is what protects it.
 TEST(Commits, AnOpenReadersFileIsNeverWrittenUnderIt) {
+  const char* locking = std::getenv("HDF5_USE_FILE_LOCKING");
+  ASSERT_TRUE(locking && std::string(locking) == "FALSE") << "run with HDF5_USE_FILE_LOCKING=FALSE (ctest sets it)";
   const std::string path = ::testing::TempDir() + "/reader.h5";
   fs::remove(path);
   h5md::Writer w(path, header());
@@ -193,7 +197,9 @@ TEST(Commits, AnOpenReadersFileIsNeverWrittenUnderIt) {
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
-    h5md::Reader r(path);  // HDF5's shared lock on this commit's file, held until exit
+    const int fd = ::open(path.c_str(), O_RDONLY);  // the shared lock HDF5 takes when it locks
+    if (fd < 0 || ::flock(fd, LOCK_SH) != 0) ::_exit(3);
+    h5md::Reader r(path);
     char c = 1;
     if (::write(ready[1], &c, 1) != 1 || ::read(go[0], &c, 1) != 1) ::_exit(2);
     ::_exit(r.frame_count() == 3 && r.frame(-1).position == frame(2).position ? 0 : 1);
@@ -202,11 +208,9 @@ TEST(Commits, AnOpenReadersFileIsNeverWrittenUnderIt) {
   ASSERT_EQ(::read(ready[0], &c, 1), 1);
   struct stat opened {};
   ASSERT_EQ(::stat(path.c_str(), &opened), 0);
-  ::setenv("HDF5_USE_FILE_LOCKING", "FALSE", 1);
   const std::size_t copies = w.full_copies();
   add_commit(w, 3);  // the reader's file becomes the spare
   add_commit(w, 4);  // ... which must not be appended to in place
-  ::unsetenv("HDF5_USE_FILE_LOCKING");
   EXPECT_EQ(w.full_copies(), copies + 1) << "the spare a reader holds was not copied afresh";
   for (const std::string& name : {path, path + ".tmp"}) {
     struct stat now {};
