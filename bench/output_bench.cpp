@@ -16,6 +16,19 @@
 namespace {
 using namespace granular;
 
+// Time spent in each stage of a commit (h5md::Writer::commit_stage_hook), summed.
+std::vector<std::pair<std::string, double>> g_stage_ms;
+std::chrono::steady_clock::time_point g_last;
+void on_stage(const char* stage) {
+  const auto now = std::chrono::steady_clock::now();
+  if (std::string(stage) != "begin") {
+    auto it = std::find_if(g_stage_ms.begin(), g_stage_ms.end(), [&](const auto& p) { return p.first == stage; });
+    if (it == g_stage_ms.end()) it = g_stage_ms.insert(g_stage_ms.end(), {stage, 0.0});
+    it->second += std::chrono::duration<double, std::milli>(now - g_last).count();
+  }
+  g_last = now;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
@@ -63,6 +76,7 @@ int main(int argc, char** argv) {
   c.text["format"] = "bench";
   std::vector<double> ms;
   const std::vector<double> row(14, 1.0);
+  h5md::Writer::commit_stage_hook = on_stage;
   {
     h5md::Writer w(path, header(n));
     for (std::size_t k = 0; k < frames; ++k) {
@@ -78,9 +92,12 @@ int main(int argc, char** argv) {
     const double first = median({ms.begin() + 1, ms.begin() + 11});  // frames 1-10 (0 creates the file)
     const double last = median({ms.end() - 10, ms.end()});
     std::printf("{\"particles\": %zu, \"frames\": %zu, \"commit_ms_frames_1_10\": %.3f, \"commit_ms_last_10\": %.3f, "
-                "\"ratio\": %.3f, \"full_copies\": %zu, \"file_mb\": %.1f}\n",
+                "\"ratio\": %.3f, \"full_copies\": %zu, \"file_mb\": %.1f, \"ms_per_commit_to\": {",
                 n, frames, first, last, last / first, w.full_copies(),
                 double(std::filesystem::file_size(path)) / 1e6);
+    for (std::size_t i = 0; i < g_stage_ms.size(); ++i)
+      std::printf("%s\"%s\": %.3f", i ? ", " : "", g_stage_ms[i].first.c_str(), g_stage_ms[i].second / double(frames));
+    std::printf("}}\n");
   }
   std::filesystem::remove(path);
   return 0;

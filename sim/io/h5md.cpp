@@ -110,9 +110,13 @@ void Writer::add_series(std::int64_t step, double time, const std::vector<double
   pending_.series_step.push_back(step);
   pending_.series_time.push_back(time);
   pending_.series_values.insert(pending_.series_values.end(), values.begin(), values.end());
+  buffered_bytes_ += (values.size() + 2) * sizeof(double);
 }
 
-void Writer::add_frame(const Frame& frame) { pending_.frames.push_back(frame); }
+void Writer::add_frame(const Frame& frame) {
+  pending_.frames.push_back(frame);
+  buffered_bytes_ += (frame.position.size() + frame.velocity.size() + frame.angular_velocity.size() + 5) * sizeof(double);
+}
 void Writer::set_checkpoint(Checkpoint checkpoint) { pending_.checkpoint = std::move(checkpoint); }
 void Writer::set_table(const std::string& name, Table table) { pending_.tables[name] = std::move(table); }
 void Writer::set_attrs(const std::string& group, const std::map<std::string, double>& numbers,
@@ -351,6 +355,7 @@ void Writer::commit() {
   header_.reset();
   previous_ = std::move(pending_);
   pending_ = Batch();
+  buffered_bytes_ = 0;
   stage("done");
 }
 

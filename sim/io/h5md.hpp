@@ -103,6 +103,8 @@ class Writer {
   // Commits that had to copy the whole file (the first after creation or resume, and any
   // where the spare could not be used): a measure of output cost that is not a timing.
   std::size_t full_copies() const { return full_copies_; }
+  // Bytes of frames and series rows added since the last commit.
+  std::size_t buffered_bytes() const { return buffered_bytes_; }
 
   // Test hook: called at each stage of a commit ("begin", "caught_up", "appended",
   // "synced", "exchanged", "done"), so a test can SIGKILL a child at a stage it chooses.
@@ -129,6 +131,7 @@ class Writer {
   Batch previous_;  // the last commit's: the spare lacks it
   bool spare_valid_ = false;  // PATH.tmp holds PATH's content less previous_
   std::size_t full_copies_ = 0;
+  std::size_t buffered_bytes_ = 0;
 };
 
 // Reads and validates an H5MD file of this toolkit; errors name the file and dataset.

@@ -145,12 +145,15 @@ void RunDriver::check_energy_balance() {
   }
 }
 
+void RunDriver::add_snapshot() {
+  if (last_frame_step_ == sim_->step) return;
+  writer_->add_frame(make_frame(*sim_));
+  last_frame_step_ = sim_->step;
+  ++frame_count_;
+}
+
 void RunDriver::commit_checkpoint(bool with_frame) {
-  if (with_frame && last_frame_step_ != sim_->step) {
-    writer_->add_frame(make_frame(*sim_));
-    last_frame_step_ = sim_->step;
-    ++frame_count_;
-  }
+  if (with_frame) add_snapshot();
   writer_->set_checkpoint(make_checkpoint(*sim_, protocol_state));
   writer_->commit();
 }
@@ -171,8 +174,10 @@ std::int64_t RunDriver::steps_to_next_event(std::int64_t until) const {
 bool RunDriver::end_of_step() {
   const std::int64_t step = sim_->step;
   const auto& o = config_.output;
-  const bool snap = o.snapshot_interval > 0 && step % o.snapshot_interval == 0;
-  if (snap || step % o.checkpoint_interval == 0) commit_checkpoint(snap);
+  // A snapshot waits in memory for the next commit: every checkpoint_interval steps, or
+  // when the frames held reach kCommitBytes (docs/FORMAT.md, "Commits").
+  if (o.snapshot_interval > 0 && step % o.snapshot_interval == 0) add_snapshot();
+  if (step % o.checkpoint_interval == 0 || writer_->buffered_bytes() >= kCommitBytes) commit_checkpoint(false);
   if (stop_requested()) {
     commit_checkpoint(false);
     if (!options_.quiet)

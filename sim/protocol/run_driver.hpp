@@ -50,6 +50,9 @@ class RunDriver {
   std::map<std::string, double> protocol_state;
 
   bool observe_due(std::int64_t step) const { return step % config_.output.series_interval == 0; }
+  // Snapshots between commits are held in memory up to this many bytes (docs/FORMAT.md,
+  // "Commits"): a commit's fsyncs are then paid per batch of frames, not per frame.
+  static constexpr std::size_t kCommitBytes = std::size_t(16) << 20;
   // Steps between two progress lines and signal checks of end_of_step.
   static constexpr std::int64_t kProgressEvery = 64;
   // How many steps from the current one to the next at which the driver has something to do
@@ -89,6 +92,7 @@ class RunDriver {
 
  private:
   void commit_checkpoint(bool with_frame);
+  void add_snapshot();
   RunConfig config_;
   RunOptions options_;
   std::unique_ptr<Simulation> sim_;

@@ -1,4 +1,5 @@
-// `granular run` with a snapshot every 50 steps, SIGKILLed after the k-th commit it is seen
+// `granular run` with a snapshot every 10 steps (held in memory between commits every 50),
+// SIGKILLed after the k-th commit it is seen
 // to make (inotify: the file's name moved into place), killed again after resuming, then
 // resumed to the end: each killed file opens in the toolkit, h5dump and h5py with every
 // frame and row of a prefix of the uninterrupted run, and the end equals that run bit for
@@ -35,7 +36,7 @@ steps = 3000
 warmup_strain = 0.0
 [output]
 series_interval = 10
-snapshot_interval = 50
+snapshot_interval = 10
 checkpoint_interval = 50
 )";
 
