@@ -178,7 +178,10 @@ TEST_P(KillAtStage, LeavesTheLastCommitAndResumes) {
 INSTANTIATE_TEST_SUITE_P(Stages, KillAtStage,
                          ::testing::Combine(::testing::Values(0, 1, 3),
                                             ::testing::Values("begin", "caught_up", "appended", "synced",
-                                                              "exchanged", "done")));
+                                                              "exchanged", "done")),
+                         [](const auto& info) {
+                           return "commit" + std::to_string(std::get<0>(info.param)) + "_" + std::get<1>(info.param);
+                         });
 
 // A reader that holds the file open across two commits keeps reading the commit it opened:
 // the spare it becomes after the next exchange is copied afresh, never written under it.

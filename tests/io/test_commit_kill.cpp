@@ -40,6 +40,10 @@ snapshot_interval = 10
 checkpoint_interval = 50
 )";
 
+// Both halves of a move are watched: inotify merges two identical events in a row, and
+// "moved to run.h5" twice in a row (the moves from between them unwatched) would count once.
+constexpr std::uint32_t kMoves = IN_MOVED_TO | IN_MOVED_FROM;
+
 pid_t start(const std::vector<std::string>& args) {
   const pid_t pid = ::fork();
   if (pid == 0) {
@@ -63,7 +67,7 @@ int wait_status(pid_t pid) {
 bool run_and_kill_after(const std::vector<std::string>& args, const fs::path& dir, const std::string& name,
                         int commits) {
   const int fd = ::inotify_init1(IN_CLOEXEC);
-  if (fd < 0 || ::inotify_add_watch(fd, dir.c_str(), IN_MOVED_TO) < 0) return false;
+  if (fd < 0 || ::inotify_add_watch(fd, dir.c_str(), kMoves) < 0) return false;
   const pid_t pid = start(args);
   int seen = 0;
   alignas(inotify_event) char buf[4096];
@@ -72,7 +76,7 @@ bool run_and_kill_after(const std::vector<std::string>& args, const fs::path& di
     if (len <= 0) break;
     for (ssize_t off = 0; off < len;) {
       const auto* e = reinterpret_cast<const inotify_event*>(buf + off);
-      if (e->len > 0 && name == e->name) ++seen;
+      if ((e->mask & IN_MOVED_TO) && e->len > 0 && name == e->name) ++seen;
       off += ssize_t(sizeof(inotify_event) + e->len);
     }
   }
@@ -80,6 +84,24 @@ bool run_and_kill_after(const std::vector<std::string>& args, const fs::path& di
   const int status = wait_status(pid);
   ::close(fd);
   return WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL;
+}
+
+// Runs the command to its end and counts the commits that moved `name` into place in `dir`.
+int commits_of_run(const std::vector<std::string>& args, const fs::path& dir, const std::string& name) {
+  const int fd = ::inotify_init1(IN_CLOEXEC | IN_NONBLOCK);
+  if (fd < 0 || ::inotify_add_watch(fd, dir.c_str(), kMoves) < 0) return -1;
+  const int status = wait_status(start(args));
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1;
+  int seen = 0;
+  alignas(inotify_event) char buf[4096];
+  for (ssize_t len; (len = ::read(fd, buf, sizeof buf)) > 0;)
+    for (ssize_t off = 0; off < len;) {
+      const auto* e = reinterpret_cast<const inotify_event*>(buf + off);
+      if ((e->mask & IN_MOVED_TO) && e->len > 0 && name == e->name) ++seen;
+      off += ssize_t(sizeof(inotify_event) + e->len);
+    }
+  ::close(fd);
+  return seen;
 }
 
 int shell(const std::string& cmd) { return std::system(cmd.c_str()); }
@@ -164,4 +186,21 @@ TEST(CommitKill, FileWrittenBeforeTheSpareDesignResumesAndReads) {
   const auto s = now.series("strain");
   EXPECT_EQ(s.value.size(), 241u);  // rows every 50 steps to 12000
   expect_opens_elsewhere(out);
+}
+
+// Snapshots held for the next commit are bounded: with no checkpoint due (the default
+// interval, 200000 steps, beyond the run), 501 frames of 41000 bytes at N = 1024 (20.5 MB)
+// commit once when they reach RunDriver::kCommitBytes (16 MiB, at frame 410), besides the
+// first commit and the last.
+TEST(CommitKill, SnapshotsHeldInMemoryCommitAtTheByteBound) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "byte_bound";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string config = (dir / "run.toml").string(), out = (dir / "run.h5").string();
+  std::ofstream(config) << "[system]\nN = 1024\nphi = 0.84\nseed = 2\n[protocol]\nkind = \"sllod\"\n"
+                           "shear_rate = 2e-3\nsteps = 500\nwarmup_strain = 0.0\n[output]\nsnapshot_interval = 1\n";
+  const int commits = commits_of_run({GRANULAR_EXE, "run", config, "-o", out, "--threads", "1", "--quiet"}, dir, "run.h5");
+  EXPECT_EQ(commits, 3) << "first commit, one at 16 MiB of frames, the last";
+  h5md::Reader r(out);
+  EXPECT_EQ(r.frame_count(), 501u);
 }
