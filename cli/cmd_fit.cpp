@@ -17,7 +17,7 @@ void register_fit(CLI::App& app) {
   struct Args {
     std::vector<std::string> runs;
     std::string out, loss = "huber";
-    bool no_figures = false;
+    bool no_figures = false, svg = false;
     int width = 800, height = 600;
     AnalysisOptions options;
   };
@@ -27,7 +27,8 @@ void register_fit(CLI::App& app) {
   sub->add_option("runs", a->runs, "RUNS: H5MD run files, or directories searched recursively for *.h5")->required();
   sub->add_option("-o,--output", a->out, "REPORT_DIR: receives fit.json, report.md and the figures it embeds")->required();
 #ifdef GRANULAR_HAS_FIGURE
-  sub->add_flag("--no-figures", a->no_figures, "write fit.json and report.md only, no PNG figures");
+  sub->add_flag("--no-figures", a->no_figures, "write fit.json and report.md only, no figures");
+  sub->add_flag("--svg", a->svg, "also write each figure as SVG (PNG, PDF and CSV always)");
   sub->add_option("--width", a->width, "figure width in pixels")->capture_default_str()->check(CLI::Range(200, 8000));
   sub->add_option("--height", a->height, "figure height in pixels")->capture_default_str()->check(CLI::Range(150, 8000));
 #endif
@@ -58,7 +59,9 @@ void register_fit(CLI::App& app) {
       std::size_t figures = 0;
 #ifdef GRANULAR_HAS_FIGURE
       if (!a->no_figures) {
-        const auto f = granular::figures::fit_with_figures(a->runs, a->out, o, {a->width, a->height});
+        std::vector<std::string> extensions = {"png", "pdf"};
+        if (a->svg) extensions.push_back("svg");
+        const auto f = granular::figures::fit_with_figures(a->runs, a->out, o, {a->width, a->height}, extensions);
         r = f.report;
         figures = f.figures.files.size();
         for (const auto& [kind, why] : f.figures.skipped) fmt::print("  no {} figure: {}\n", kind, why);

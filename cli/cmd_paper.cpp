@@ -24,6 +24,7 @@ void register_paper(CLI::App& app) {
   sub->add_option("--threads", o->threads, "OpenMP threads of each run")->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_flag("--dry-run", o->dry_run, "print the plans, their runs and cost; run nothing");
   sub->add_option("--size", *size, "figure size WIDTHxHEIGHT in pixels")->capture_default_str();
+  sub->add_flag("--svg", o->svg, "also write each figure as SVG (PNG and PDF always)");
   sub->add_option("--bootstrap", o->analysis.fit.bootstrap, "bootstrap replicates of the fits")
       ->capture_default_str()->check(CLI::NonNegativeNumber);
   sub->add_flag("--tie-phi-s0", o->analysis.tie_phi_S0, "hold phi_S(0) = phi_C(0), as the paper does");

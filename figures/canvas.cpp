@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <stdexcept>
 
@@ -21,34 +22,76 @@ std::string device_for(const std::string& path) {
   throw std::invalid_argument("figure file '" + path + "': the extension must be .png, .pdf or .svg");
 }
 
+std::string table_path(const std::string& figure_path) {
+  return std::filesystem::path(figure_path).replace_extension(".csv").string();
+}
+
 namespace {
-// cmap0: 0 background (white), 1 foreground (black), then well separated colours.
-constexpr int kPalette[][3] = {{255, 255, 255}, {0, 0, 0},     {31, 119, 180}, {214, 39, 40},  {44, 160, 44},
-                               {148, 103, 189}, {255, 127, 14}, {140, 86, 75},  {227, 119, 194}, {23, 190, 207},
-                               {127, 127, 127}, {188, 189, 34}, {0, 0, 128},    {128, 0, 0},    {0, 100, 0},
-                               {200, 200, 200}};
+constexpr int kSlots = 64, kFirstSequential = 16;
+// cmap0: 0 background (white), 1 foreground (black), 2-8 Okabe & Ito's colour-blind-safe
+// set (yellow left out: too pale on white), 10 mid grey, 15 the scratch grey of grey_cell.
+constexpr int kPalette[16][3] = {{255, 255, 255}, {0, 0, 0},     {0, 114, 178},   {213, 94, 0},
+                                 {0, 158, 115},   {204, 121, 167}, {230, 159, 0},  {86, 180, 233},
+                                 {0, 0, 0},       {0, 0, 0},     {127, 127, 127}, {0, 0, 0},
+                                 {0, 0, 0},       {0, 0, 0},     {0, 0, 0},       {200, 200, 200}};
+// viridis (matplotlib's perceptually uniform map) at t = 0, 1/8, ..., 1.
+constexpr double kViridis[9][3] = {{68, 1, 84},    {72, 40, 120},  {62, 73, 137},  {49, 104, 142}, {38, 130, 142},
+                                   {31, 158, 137}, {53, 183, 121}, {110, 206, 88}, {253, 231, 37}};
+
+// The number of characters of UTF-8 text (for the legend's width).
+std::size_t glyph_count(const std::string& s) {
+  std::size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+  return n;
+}
 }  // namespace
 
-Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panels_y) : pls_(std::make_unique<plstream>()) {
+std::vector<int> Canvas::sequential_rgb(std::size_t k, std::size_t n) {
+  // Up to 0.85 of the map: its last yellows are too pale to read on white.
+  const double t = n > 1 ? 0.85 * double(k) / double(n - 1) : 0.0;
+  const double u = t * 8;
+  const int i = std::min(7, int(u));
+  const double w = u - i;
+  std::vector<int> rgb(3);
+  for (int c = 0; c < 3; ++c) rgb[c] = int(std::lround(kViridis[i][c] * (1 - w) + kViridis[i + 1][c] * w));
+  return rgb;
+}
+
+Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panels_y)
+    : pls_(std::make_unique<plstream>()), path_(path) {
   if (size.width < 16 || size.height < 16) throw std::invalid_argument("figure size must be at least 16 x 16");
   pls_->sdev(device_for(path).c_str());
   pls_->sfnam(path.c_str());
   // The cairo devices take the page size in pixels (PNG) or points (PDF, SVG); 0 dpi keeps the default.
   pls_->spage(0, 0, size.width, size.height, 0, 0);
-  pls_->scmap0n(16);
+  pls_->scmap0n(kSlots);
   for (int i = 0; i < 16; ++i) pls_->scol0(i, kPalette[i][0], kPalette[i][1], kPalette[i][2]);
   pls_->ssub(panels_x, panels_y);
   pls_->init();
-  // Characters scale with the page's smaller side, so small previews stay legible.
-  const double scale = std::clamp(std::min(size.width / double(panels_x), size.height / double(panels_y)) / 500.0, 0.6, 1.2);
-  pls_->schr(0, scale);
-  pls_->ssym(0, scale);
+  // Text about 3.2 % of the figure's width (7 pt when the figure is a journal column of
+  // 8.5 cm), less when the page is flat, so that it reads at the size the figure is shown.
+  PLFLT xp = 0, yp = 0;
+  PLINT xl = 0, yl = 0, xo = 0, yo = 0;
+  pls_->gpage(xp, yp, xl, yl, xo, yo);
+  const double dpmm = xp > 0 ? xp / 25.4 : 90 / 25.4;
+  const double w_mm = xl / dpmm, h_mm = yl / dpmm;
+  char_mm_ = std::min(0.032 * w_mm, 0.045 * h_mm) / std::sqrt(std::max(panels_x, panels_y) * 0.8 + 0.2);
+  // PLplot's character size is the height of a capital; the font's em is about 1.4 of it.
+  pls_->schr(char_mm_ / 1.4, 1.0);
+  pls_->ssym(char_mm_ / 1.4, 1.0);
 }
 
 Canvas::~Canvas() = default;  // plstream's destructor ends the page and closes the file
 
-int Canvas::colour(std::size_t k) { return 2 + int(k % 12); }
+int Canvas::colour(std::size_t k) { return 2 + int(k % 7); }
 int Canvas::symbol(std::size_t k) { return int(k % 8); }
+
+int Canvas::sequential(std::size_t k, std::size_t n) {
+  const int slot = kFirstSequential + int(k % (kSlots - kFirstSequential));
+  const auto rgb = sequential_rgb(k, n);
+  pls_->scol0(slot, rgb[0], rgb[1], rgb[2]);
+  return slot;
+}
 
 const char* Canvas::glyph(int symbol) {
   // Unicode markers, drawn by plstring so the plot and its legend use the same glyph.
@@ -59,17 +102,38 @@ const char* Canvas::glyph(int symbol) {
 double Canvas::tx(double x) const { return x_.log ? std::log10(x) : x; }
 double Canvas::ty(double y) const { return y_.log ? std::log10(y) : y; }
 
-void Canvas::panel(const Axis& x, const Axis& y, const std::string& title) {
+double Canvas::legend_width_mm(const std::vector<LegendEntry>& legend, const GreyScale* grey) const {
+  std::size_t chars = 0;
+  for (const auto& e : legend) chars = std::max(chars, glyph_count(e.text));
+  double w = legend.empty() ? 0 : (chars * 0.62 + 5.5) * char_mm_ * 0.85;
+  if (grey) w = std::max(w, (glyph_count(grey->label) * 0.62 + 2) * char_mm_ * 0.85);
+  return w;
+}
+
+void Canvas::panel(const Axis& x, const Axis& y, const std::string& title, const std::vector<LegendEntry>& legend,
+                   const GreyScale* grey) {
   x_ = x;
   y_ = y;
+  panel_ = title;
   pls_->col0(1);
   pls_->width(1);
   pls_->lsty(1);
   pls_->adv(0);
-  pls_->vsta();
+  PLFLT x0, x1, y0, y1;  // the sub-page, mm
+  pls_->gspa(x0, x1, y0, y1);
+  const double w = x1 - x0, h = y1 - y0, c = char_mm_;
+  const double right = legend.empty() && !grey ? 1.5 * c : legend_width_mm(legend, grey) + 1.5 * c;
+  const double left = 5.2 * c, bottom = 3.4 * c, top = title.empty() ? 1.2 * c : 2.2 * c;
+  pls_->svpa(std::min(left, 0.3 * w), std::max(w - right, 0.45 * w), std::min(bottom, 0.3 * h), h - std::min(top, 0.2 * h));
   pls_->wind(tx(x.min), tx(x.max), ty(y.min), ty(y.max));
   redraw_box();
-  pls_->lab(x.label.c_str(), y.label.c_str(), title.c_str());
+  pls_->mtex("b", 2.4, 0.5, 0.5, x.label.c_str());
+  pls_->mtex("l", 3.9, 0.5, 0.5, y.label.c_str());
+  if (!title.empty()) pls_->mtex("t", 0.7, 0.5, 0.5, title.c_str());
+  PLFLT vx0, vx1, vy0, vy1;
+  pls_->gvpd(vx0, vx1, vy0, vy1);
+  if (!legend.empty()) draw_legend(legend, (vx1 - vx0) * w);
+  if (grey) draw_grey_scale(*grey);
 }
 
 void Canvas::redraw_box() {
@@ -99,8 +163,17 @@ void Canvas::redraw_box() {
   minor_labels(y_, true);
 }
 
-void Canvas::points(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& y_err,
-                    int colour, int symbol) {
+void Canvas::record(const std::string& series, const char* kind, double x, double y, double y_err, int line) {
+  TableRow r;
+  r.panel = panel_, r.series = series, r.kind = kind;
+  r.x_quantity = ascii(x_.label), r.x_unit = x_.unit, r.x = x;
+  r.y_quantity = ascii(y_.label), r.y_unit = y_.unit, r.y = y, r.y_error = y_err;
+  r.line = line;
+  table_.push_back(std::move(r));
+}
+
+void Canvas::points(const std::string& series, const std::vector<double>& x, const std::vector<double>& y,
+                    const std::vector<double>& y_err, int colour, int symbol) {
   std::vector<double> px, py, bx, lo, hi;
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i])) continue;
@@ -108,6 +181,7 @@ void Canvas::points(const std::vector<double>& x, const std::vector<double>& y, 
     px.push_back(tx(x[i]));
     py.push_back(ty(y[i]));
     const double e = i < y_err.size() && std::isfinite(y_err[i]) ? y_err[i] : 0.0;
+    record(series, "point", x[i], y[i], e);
     if (e > 0) {
       // On a log axis a bar reaching zero or below is clipped at a tenth of the value.
       const double low = y_.log ? std::max(y[i] - e, 0.1 * y[i]) : y[i] - e;
@@ -123,14 +197,20 @@ void Canvas::points(const std::vector<double>& x, const std::vector<double>& y, 
   if (!px.empty()) pls_->string(int(px.size()), px.data(), py.data(), glyph(symbol));
 }
 
-void Canvas::line(const std::vector<double>& x, const std::vector<double>& y, int colour, int style, double width) {
+void Canvas::line(const std::string& series, const std::vector<double>& x, const std::vector<double>& y, int colour,
+                  int style, double width) {
   std::vector<double> px, py;
+  int n_lines = 0;
+  for (const auto& r : table_) n_lines = std::max(n_lines, r.line + 1);
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (!std::isfinite(x[i]) || !std::isfinite(y[i]) || (x_.log && x[i] <= 0) || (y_.log && y[i] <= 0)) continue;
     px.push_back(tx(x[i]));
     py.push_back(ty(y[i]));
   }
   if (px.size() < 2) return;
+  for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
+    if (std::isfinite(x[i]) && std::isfinite(y[i]) && !(x_.log && x[i] <= 0) && !(y_.log && y[i] <= 0))
+      record(series, "line", x[i], y[i], 0, n_lines);
   pls_->col0(colour);
   pls_->lsty(std::clamp(style, 1, 8));
   pls_->width(width);
@@ -139,66 +219,146 @@ void Canvas::line(const std::vector<double>& x, const std::vector<double>& y, in
   pls_->width(1);
 }
 
-void Canvas::text(double x, double y, const std::string& s, int colour, double justify) {
-  pls_->col0(colour);
-  pls_->ptex(tx(x), ty(y), 1, 0, justify, s.c_str());
-}
-
-void Canvas::legend(const std::vector<LegendEntry>& entries, bool right, bool top) {
-  if (entries.empty()) return;
+void Canvas::draw_legend(const std::vector<LegendEntry>& entries, double viewport_width_mm) {
   const int n = int(entries.size());
-  std::vector<PLINT> opt(n), text_colours(n), line_colours(n), line_styles(n), symbol_colours(n), symbol_numbers(n, 1);
+  std::vector<PLINT> opt(n), text_colours(n, 1), line_colours(n), line_styles(n), symbol_colours(n), symbol_numbers(n, 1);
   std::vector<PLINT> box_colours(n, 0), box_patterns(n, 0);
-  std::vector<PLFLT> line_widths(n, 2), symbol_scales(n, 1), box_scales(n, 0), box_widths(n, 0);
+  std::vector<PLFLT> line_widths(n, 2), symbol_scales(n, 1), box_scales(n, 0.8), box_widths(n, 0);
   std::vector<const char*> texts(n), symbols(n);
   for (int i = 0; i < n; ++i) {
     const auto& e = entries[i];
-    opt[i] = (e.line_style > 0 ? PL_LEGEND_LINE : 0) | (e.symbol >= 0 ? PL_LEGEND_SYMBOL : 0);
+    opt[i] = e.box ? PL_LEGEND_COLOR_BOX
+                   : (e.line_style > 0 ? PL_LEGEND_LINE : 0) | (e.symbol >= 0 ? PL_LEGEND_SYMBOL : 0);
     if (!opt[i]) opt[i] = PL_LEGEND_NONE;
-    text_colours[i] = 1;
-    line_colours[i] = symbol_colours[i] = e.colour;
+    line_colours[i] = symbol_colours[i] = box_colours[i] = e.colour;
     line_styles[i] = std::max(1, e.line_style);
     symbols[i] = e.symbol >= 0 ? glyph(e.symbol) : "";
     texts[i] = e.text.c_str();
   }
   PLFLT w = 0, h = 0;
-  const PLINT pos = PL_POSITION_INSIDE | PL_POSITION_VIEWPORT | (right ? PL_POSITION_RIGHT : PL_POSITION_LEFT) |
-                    (top ? PL_POSITION_TOP : PL_POSITION_BOTTOM);
-  pls_->legend(&w, &h, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, pos, 0.02, 0.02, 0.08, 0, 1, 1, 0, 0, n,
-               opt.data(), 0.8, 0.7, 1.7, 0.0, text_colours.data(), texts.data(), box_colours.data(),
-               box_patterns.data(), box_scales.data(), box_widths.data(), line_colours.data(), line_styles.data(),
-               line_widths.data(), symbol_colours.data(), symbol_scales.data(), symbol_numbers.data(),
-               symbols.data());
+  // The key's sample is 3.5 characters wide whatever the plot's width.
+  const double plot_width = 3.5 * char_mm_ / std::max(viewport_width_mm, 1.0);
+  const PLINT pos = PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT | PL_POSITION_RIGHT | PL_POSITION_TOP;
+  pls_->legend(&w, &h, 0, pos, 0.015, 0.0, plot_width, 0, 1, 1, 0, 0, n, opt.data(), 0.8, 0.85, 1.9, 0.0,
+               text_colours.data(), texts.data(), box_colours.data(), box_patterns.data(), box_scales.data(),
+               box_widths.data(), line_colours.data(), line_styles.data(), line_widths.data(), symbol_colours.data(),
+               symbol_scales.data(), symbol_numbers.data(), symbols.data());
 }
 
-void Canvas::grey_cell(double x0, double x1, double y0, double y1, double g) {
-  g = std::clamp(g, 0.0, 1.0);
+void Canvas::draw_grey_scale(const GreyScale& grey) {
+  // cmap1 from white to black: the grey of grey_cell.
+  PLFLT pos[2] = {0, 1}, r[2] = {1, 0}, g[2] = {1, 0}, b[2] = {1, 0};
+  pls_->scmap1l(true, 2, pos, r, g, b, nullptr);
+  const char* labels[1] = {grey.label.c_str()};
+  const char* axis_opts[1] = {"bcvnst"};
+  PLFLT ticks[1] = {0}, values_store[2] = {0, grey.max};
+  PLINT sub_ticks[1] = {0}, n_values[1] = {2}, label_opts[1] = {PL_COLORBAR_LABEL_TOP};
+  const PLFLT* values[1] = {values_store};
+  PLFLT w = 0, h = 0;
+  pls_->colorbar(&w, &h, PL_COLORBAR_GRADIENT | PL_COLORBAR_BOUNDING_BOX,
+                 PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT | PL_POSITION_RIGHT | PL_POSITION_BOTTOM, 0.03, 0.0, 0.04,
+                 0.38, 0, 1, 1, 0, 0, 0, 0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks, n_values, values);
+}
+
+void Canvas::grey_cell(const std::string& series, double x0, double x1, double y0, double y1, double x, double y,
+                       double value, double error, double max) {
+  const double g = max > 0 ? std::clamp(value / max, 0.0, 1.0) : 0.0;
   const int level = int(std::lround(255 * (1 - g)));
   pls_->scol0(15, level, level, level);  // cmap0 slot 15 is the scratch grey
   pls_->col0(15);
   PLFLT xs[4] = {tx(x0), tx(x1), tx(x1), tx(x0)}, ys[4] = {ty(y0), ty(y0), ty(y1), ty(y1)};
   pls_->fill(4, xs, ys);
+  record(series, "cell", x, y, 0);
+  table_.back().z_quantity = "alpha";
+  table_.back().z = value;
+  table_.back().z_error = error;
 }
 
-void Canvas::contour(const std::vector<double>& x, const std::vector<double>& y,
-                     const std::vector<std::vector<double>>& z, double level, int colour) {
+namespace {
+// plcont hands every vertex it draws to the transformation, in order along each line: the
+// recorder keeps them (a jump of more than one grid cell starts a new line).
+struct ContourTrace {
+  PLcGrid grid;
+  std::vector<Canvas::Polyline> lines;
+  double last_i = -10, last_j = -10;
+};
+void trace(PLFLT i, PLFLT j, PLFLT* tx, PLFLT* ty, PLPointer data) {
+  auto* t = static_cast<ContourTrace*>(data);
+  plcallback::tr1(i, j, tx, ty, &t->grid);
+  if (t->lines.empty() || std::abs(i - t->last_i) > 1.0 + 1e-9 || std::abs(j - t->last_j) > 1.0 + 1e-9)
+    t->lines.emplace_back();
+  t->lines.back().x.push_back(*tx);
+  t->lines.back().y.push_back(*ty);
+  t->last_i = i, t->last_j = j;
+}
+}  // namespace
+
+std::vector<Canvas::Polyline> Canvas::contour(const std::string& series, const std::vector<double>& x,
+                                              const std::vector<double>& y, const std::vector<std::vector<double>>& z,
+                                              double level, int colour) {
   const int nx = int(x.size()), ny = int(y.size());
-  if (nx < 2 || ny < 2) return;
+  if (nx < 2 || ny < 2) return {};
   std::vector<double> gx(nx), gy(ny);
   for (int i = 0; i < nx; ++i) gx[i] = tx(x[i]);
   for (int j = 0; j < ny; ++j) gy[j] = ty(y[j]);
   std::vector<const PLFLT*> rows(nx);
   for (int i = 0; i < nx; ++i) rows[i] = z[i].data();
-  PLcGrid grid;
-  grid.xg = gx.data();
-  grid.yg = gy.data();
-  grid.nx = nx;
-  grid.ny = ny;
+  ContourTrace t;
+  t.grid.xg = gx.data();
+  t.grid.yg = gy.data();
+  t.grid.nx = nx;
+  t.grid.ny = ny;
   PLFLT clevel[1] = {level};
   pls_->col0(colour);
-  pls_->width(3);
-  pls_->cont(rows.data(), nx, ny, 1, nx, 1, ny, clevel, 1, plcallback::tr1, &grid);
+  pls_->width(2);
+  pls_->cont(rows.data(), nx, ny, 1, nx, 1, ny, clevel, 1, trace, &t);
   pls_->width(1);
+  int first = 0;
+  for (const auto& r : table_) first = std::max(first, r.line + 1);
+  for (auto& l : t.lines) {
+    for (std::size_t k = 0; k < l.x.size(); ++k) {
+      if (x_.log) l.x[k] = std::pow(10.0, l.x[k]);
+      if (y_.log) l.y[k] = std::pow(10.0, l.y[k]);
+      record(series, "contour", l.x[k], l.y[k], 0, first);
+      table_.back().z_quantity = "alpha", table_.back().z = level;
+    }
+    ++first;
+  }
+  return t.lines;
+}
+
+void Canvas::write_table(const std::string& caption) const {
+  const std::string path = table_path(path_);
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("cannot write " + path);
+  out << "# " << caption << "\n";
+  out << "# The points, curves, map cells and contour lines drawn in "
+      << std::filesystem::path(path_).filename().string()
+      << "; units of docs/MODEL.md section 1 (1: dimensionless). Error bars are one standard error.\n";
+  out << "panel,series,kind,line,x_quantity,x_unit,x,y_quantity,y_unit,y,y_error,z_quantity,z,z_error\n";
+  auto quoted = [](const std::string& s) {
+    std::string q = "\"";
+    for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  };
+  for (const auto& r : table_) {
+    out << quoted(ascii(r.panel)) << ',' << r.series << ',' << r.kind << ',';
+    if (r.line >= 0) out << r.line;
+    out << ',' << quoted(r.x_quantity) << ',' << r.x_unit << ',' << fmt::format("{:.17g}", r.x) << ','
+        << quoted(r.y_quantity) << ',' << r.y_unit << ',' << fmt::format("{:.17g},{:.17g}", r.y, r.y_error) << ',';
+    if (!r.z_quantity.empty()) out << r.z_quantity << ',' << fmt::format("{:.17g},{:.17g}", r.z, r.z_error);
+    else out << ",,";
+    out << '\n';
+  }
+  if (!out) throw std::runtime_error("cannot write " + path);
+}
+
+std::string ascii(std::string s) {
+  static const std::pair<const char*, const char*> kMap[] = {
+      {"γ̇", "gamma_dot"}, {"φ", "phi"}, {"μ", "mu"}, {"α", "alpha"}, {"²", "^2"}, {"–", "-"}, {"λ", "lambda"}};
+  for (const auto& [from, to] : kMap)
+    for (std::size_t p; (p = s.find(from)) != std::string::npos;) s.replace(p, std::string(from).size(), to);
+  return s;
 }
 
 namespace {
@@ -210,7 +370,7 @@ std::pair<double, double> finite_range(const std::vector<double>& v, bool positi
 }
 }  // namespace
 
-Axis log_axis(const std::vector<double>& v, const std::string& label, double pad) {
+Axis log_axis(const std::vector<double>& v, const std::string& label, const std::string& unit, double pad) {
   auto [lo, hi] = finite_range(v, true);
   if (!std::isfinite(lo)) lo = 0.1, hi = 10;
   if (hi <= lo * 1.0001) lo /= 2, hi *= 2;
@@ -220,15 +380,15 @@ Axis log_axis(const std::vector<double>& v, const std::string& label, double pad
   // so it is extended down to the decade below.
   const double decade = std::pow(10.0, std::floor(std::log10(hi)));
   if (lo > decade) lo = decade;
-  return {lo, hi, true, label};
+  return {lo, hi, true, label, unit};
 }
 
-Axis linear_axis(const std::vector<double>& v, const std::string& label, double pad) {
+Axis linear_axis(const std::vector<double>& v, const std::string& label, const std::string& unit, double pad) {
   auto [lo, hi] = finite_range(v, false);
   if (!std::isfinite(lo)) lo = 0, hi = 1;
   const double span = hi > lo ? hi - lo : std::max(std::abs(lo), 1.0) * 0.1;
   if (hi <= lo) lo -= span / 2, hi += span / 2;
-  return {lo - pad * span, hi + pad * span, false, label};
+  return {lo - pad * span, hi + pad * span, false, label, unit};
 }
 
 }  // namespace granular::figures

@@ -1,8 +1,14 @@
 // A PLplot page for one figure file: the output device follows the file's extension
-// (.png -> pngcairo, .pdf -> pdfcairo, .svg -> svgcairo), white background, a fixed palette,
-// and the few drawing primitives every figure kind shares (log-aware panels, points with
-// error bars, lines, legends). Log axes follow PLplot's convention: a log axis is drawn in
-// log10 of the data, so every primitive takes data coordinates and converts them itself.
+// (.png -> pngcairo, .pdf -> pdfcairo, .svg -> svgcairo), white background, colour-blind-safe
+// colours (Okabe-Ito for unordered series, viridis samples for ordered parameters such as
+// phi or mu), text sized to the page so that it stays legible at a journal column's width,
+// and every legend outside the data (right of the plot box). Log axes follow PLplot's
+// convention: a log axis is drawn in log10 of the data, so every primitive takes data
+// coordinates and converts them itself.
+//
+// Everything drawn with a series name is also kept in a table, written by write_table() as
+// CSV beside the figure (same stem, .csv): exactly the points, error bars, curves, map cells
+// and contour lines of the figure, with the quantities and units of its axes (docs/FIGURES.md).
 #pragma once
 #include <memory>
 #include <string>
@@ -18,18 +24,47 @@ struct FigureSize {
 
 // The device for a file name; throws std::invalid_argument for another extension.
 std::string device_for(const std::string& path);
+// The table written beside a figure: PATH with its extension replaced by .csv.
+std::string table_path(const std::string& figure_path);
+
+// Units of the model (docs/MODEL.md section 1), as the CSV writes them.
+namespace units {
+inline const std::string none = "1";
+inline const std::string stress = "k_n/sigma_0";
+inline const std::string rate = "sqrt(k_n/m)";
+}  // namespace units
 
 struct Axis {
   double min = 0, max = 1;
   bool log = false;
-  std::string label;  // PLplot text: #gf phi, #gm mu, #ga alpha, #u..#d superscript
+  std::string label;               // PLplot text (UTF-8): φ, μ, α, γ̇
+  std::string unit = units::none;  // for the CSV
 };
 
 struct LegendEntry {
   std::string text;
   int colour = 1;
-  int symbol = -1;    // marker index (Canvas::symbol); -1: none
+  int symbol = -1;     // marker index (Canvas::symbol); -1: none
   int line_style = 0;  // 0: no line; 1 solid, 2.. dashed (lsty)
+  bool box = false;    // a filled colour box (a colour scale's step) instead of a marker
+};
+
+// A grey scale bar right of the plot (the phase diagram's alpha map): white at 0, black at max.
+struct GreyScale {
+  std::string label;
+  double max = 1;
+};
+
+// One row of the figure's table; kind is point, line, cell or contour.
+struct TableRow {
+  std::string panel, series, kind;
+  std::string x_quantity, x_unit;
+  double x = 0;
+  std::string y_quantity, y_unit;
+  double y = 0, y_error = 0;
+  std::string z_quantity;
+  double z = 0, z_error = 0;
+  int line = -1;  // the polyline a line or contour vertex belongs to
 };
 
 class Canvas {
@@ -40,35 +75,62 @@ class Canvas {
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
 
-  // Starts the next sub-page with these axes, the box, the labels and the title.
-  void panel(const Axis& x, const Axis& y, const std::string& title = "");
-  void points(const std::vector<double>& x, const std::vector<double>& y, const std::vector<double>& y_err,
-              int colour, int symbol);
-  void line(const std::vector<double>& x, const std::vector<double>& y, int colour, int style = 1, double width = 2);
-  void text(double x, double y, const std::string& s, int colour = 1, double justify = 0);
-  void legend(const std::vector<LegendEntry>& entries, bool right = true, bool top = true);
-  // A filled rectangle in grey level g in [0, 1] (0 white, 1 black), data coordinates.
-  void grey_cell(double x0, double x1, double y0, double y1, double g);
-  // Contour at `level` of z(x_i, y_j) on a rectangular grid (z[i][j], x and y increasing).
-  void contour(const std::vector<double>& x, const std::vector<double>& y, const std::vector<std::vector<double>>& z,
-               double level, int colour);
+  // Starts the next sub-page: the plot box leaves room on its right for the legend (and the
+  // grey scale), which are drawn there at once, outside the data.
+  void panel(const Axis& x, const Axis& y, const std::string& title, const std::vector<LegendEntry>& legend,
+             const GreyScale* grey = nullptr);
+  void points(const std::string& series, const std::vector<double>& x, const std::vector<double>& y,
+              const std::vector<double>& y_err, int colour, int symbol);
+  void line(const std::string& series, const std::vector<double>& x, const std::vector<double>& y, int colour,
+            int style = 1, double width = 2);
+  // A filled rectangle in grey level value / grey.max (0 white), data coordinates; the table
+  // row holds the cell's centre (x, y) and its value and error.
+  void grey_cell(const std::string& series, double x0, double x1, double y0, double y1, double x, double y, double value,
+                 double error, double max);
+  // PLplot's contour (plcont) at `level` of z[i][j] = z(x_i, y_j) on a rectangular grid, x and
+  // y increasing. Returns the lines drawn, in data coordinates, as PLplot traced them.
+  struct Polyline {
+    std::vector<double> x, y;
+  };
+  std::vector<Polyline> contour(const std::string& series, const std::vector<double>& x, const std::vector<double>& y,
+                                const std::vector<std::vector<double>>& z, double level, int colour);
   // Redraws the current panel's box (after fills that covered it).
   void redraw_box();
+  // Writes the table beside the figure (table_path); throws std::runtime_error on failure.
+  void write_table(const std::string& caption) const;
+  const std::vector<TableRow>& table() const { return table_; }
 
-  // Distinct colours for series k (cmap0 indices chosen for a white background).
+  // Unordered series k: Okabe-Ito colours (cmap0 2..8).
   static int colour(std::size_t k);
+  // Ordered parameter, step k of n: viridis sampled from dark to light green (cmap0 16..).
+  int sequential(std::size_t k, std::size_t n);
+  static std::vector<int> sequential_rgb(std::size_t k, std::size_t n);
   static int symbol(std::size_t k);
   static const char* glyph(int symbol);
 
  private:
   double tx(double x) const;
   double ty(double y) const;
+  double legend_width_mm(const std::vector<LegendEntry>& legend, const GreyScale* grey) const;
+  void draw_legend(const std::vector<LegendEntry>& legend, double viewport_width_mm);
+  void draw_grey_scale(const GreyScale& grey);
+  void record(const std::string& series, const char* kind, double x, double y, double y_err, int line = -1);
   std::unique_ptr<plstream> pls_;
+  std::string path_;
   Axis x_, y_;
+  std::string panel_;
+  double char_mm_ = 3;
+  int next_sequential_ = 16;
+  std::vector<TableRow> table_;
 };
 
 // Finite, positive values only (for log axes): the range [min, max] widened by `pad` decades.
-Axis log_axis(const std::vector<double>& v, const std::string& label, double pad = 0.1);
-Axis linear_axis(const std::vector<double>& v, const std::string& label, double pad = 0.05);
+Axis log_axis(const std::vector<double>& v, const std::string& label, const std::string& unit = units::none,
+              double pad = 0.1);
+Axis linear_axis(const std::vector<double>& v, const std::string& label, const std::string& unit = units::none,
+                 double pad = 0.05);
+
+// A label's quantity in ASCII for the CSV: φ -> phi, μ -> mu, α -> alpha, γ̇ -> gamma_dot.
+std::string ascii(std::string label);
 
 }  // namespace granular::figures

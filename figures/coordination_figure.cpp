@@ -19,8 +19,16 @@ void draw_coordination(const FitReport& r, const std::string& path, FigureSize s
   if (xs.empty()) throw NoFigureData("no solid-branch points with a coordination number");
   Axis x = log_axis(xs, labels::phi + " - " + labels::phi + "_S(" + labels::mu + ")");
   Canvas cv(path, size);
-  cv.panel(x, log_axis(zs, "Z - Z_c(" + labels::mu + ")"), "coordination number, solid branch");
   std::vector<LegendEntry> legend;
+  std::vector<int> colours;
+  for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
+    colours.push_back(cv.sequential(k, f.per_mu.size()));
+    if (f.per_mu[k].Z_c)
+      legend.push_back({fmt::format("{}, Z_c = {:.3f}", labels::mu_is(f.per_mu[k].mu), f.per_mu[k].Z_c->value),
+                        colours[k], Canvas::symbol(k), 0});
+  }
+  legend.push_back({fmt::format("{:.3g} x^{:.2f}", f.d->value, f.zeta->value), 1, -1, 2});
+  cv.panel(x, log_axis(zs, "Z - Z_c(" + labels::mu + ")"), "", legend);
   for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
     const auto& m = f.per_mu[k];
     if (!m.Z_c) continue;
@@ -28,18 +36,15 @@ void draw_coordination(const FitReport& r, const std::string& path, FigureSize s
     for (const auto& p : f.points)
       if (p.mu == m.mu && p.Z.error > 0)
         px.push_back(p.phi - m.phi_S.value), py.push_back(p.Z.value - m.Z_c->value), pe.push_back(p.Z.error);
-    cv.points(px, py, pe, Canvas::colour(k), Canvas::symbol(k));
-    legend.push_back({fmt::format("{}, Z_c = {:.3f}", labels::mu_is(m.mu), m.Z_c->value), Canvas::colour(k),
-                      Canvas::symbol(k), 0});
+    cv.points(fmt::format("mu={:g}", m.mu), px, py, pe, colours[k], Canvas::symbol(k));
   }
   std::vector<double> lx, ly;
   for (int i = 0; i <= 50; ++i) {
     const double t = std::log10(x.min) + (std::log10(x.max) - std::log10(x.min)) * i / 50.0;
     lx.push_back(std::pow(10.0, t)), ly.push_back(f.d->value * std::pow(lx.back(), f.zeta->value));
   }
-  cv.line(lx, ly, 1, 2, 1.5);
-  legend.push_back({fmt::format("{:.3g} x^{:.2f}", f.d->value, f.zeta->value), 1, -1, 2});
-  cv.legend(legend, false, true);
+  cv.line("fit d x^zeta", lx, ly, 1, 2, 1.5);
+  cv.write_table(caption(FigureKind::coordination));
 }
 
 }  // namespace granular::figures

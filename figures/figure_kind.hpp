@@ -22,6 +22,9 @@ const std::vector<FigureKind>& all_figure_kinds();
 std::string cli_name(FigureKind k);
 // File stem in a report directory, e.g. "flow_curves" (report.md embeds STEM.png).
 std::string file_stem(FigureKind k);
+// The caption report.md and the CSV give the figure: which paper figure it is, what it shows,
+// what the reader should see.
+std::string caption(FigureKind k);
 // Throws std::invalid_argument listing the valid names.
 FigureKind parse_figure_kind(const std::string& name);
 

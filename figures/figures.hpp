@@ -30,24 +30,39 @@ void draw_liquid_collapse(const FitReport& r, const std::string& path, FigureSiz
 void draw_low_shear(const FitReport& r, const std::string& path, FigureSize size);
 void draw_friction(const FitReport& r, const std::string& path, FigureSize size);
 
+// The phase diagram's contour grid: alpha[i][j] at (mu[i], phi[j]), phi the union of the phi
+// measured at any mu; each mu column is interpolated linearly between its own measured phi and
+// held at its end values beyond them (docs/FIGURES.md).
+struct PhaseGrid {
+  std::vector<double> mu, phi;
+  std::vector<std::vector<double>> alpha;
+};
+PhaseGrid phase_grid(const std::vector<analysis::HysteresisArea>& areas);
+
+// Writes the figure (format from the extension) and its table beside it (table_path).
 void write_figure(FigureKind kind, const FitReport& r, const std::string& path, FigureSize size = {});
 
 struct WrittenFigures {
   std::vector<std::string> files;                            // written, in kind order
   std::vector<std::pair<std::string, std::string>> skipped;  // (kind, why)
 };
-// Every kind into DIR/<file_stem>.<extension>; kinds without data are skipped with the reason.
+// Every kind into DIR/<file_stem>.<extension> for each extension (and DIR/<file_stem>.csv);
+// kinds without data are skipped with the reason, and their files of an earlier fit removed.
 WrittenFigures write_all_figures(const FitReport& r, const std::string& dir, FigureSize size = {},
-                                 const std::string& extension = "png");
+                                 const std::vector<std::string>& extensions = {"png", "pdf"});
 
 // `granular fit` with figures: reads and analyses RUNS once, writes every figure into DIR
-// (PNG), then DIR/fit.json and DIR/report.md, which embeds them.
+// (PNG and PDF, plus SVG when asked), then DIR/fit.json and DIR/report.md, which embeds the
+// PNGs, links the PDF and CSV beside each, and gives each figure's caption.
 struct FitWithFigures {
   FitReport report;
   WrittenFigures figures;
 };
 FitWithFigures fit_with_figures(const std::vector<std::string>& runs, const std::string& dir,
-                                const analysis::AnalysisOptions& options, FigureSize size = {});
+                                const analysis::AnalysisOptions& options, FigureSize size = {},
+                                const std::vector<std::string>& extensions = {"png", "pdf"});
+// Appends the figures' captions (caption()) and links to their PDF/SVG/CSV to DIR/report.md.
+void append_captions(const std::string& dir, const WrittenFigures& written);
 
 // Panel grid for n panels: columns, rows.
 std::pair<int, int> panel_grid(std::size_t n);

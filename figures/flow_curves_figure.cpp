@@ -1,6 +1,7 @@
-// Flow curves S(rate), one panel per mu, one colour per phi; the solid branch (decreasing
-// rate) solid with filled markers, the liquid branch (increasing rate) dashed with open ones,
-// constant-rate SL runs dotted. The paper's Figs. 2-5.
+// Flow curves S(rate), one panel per mu, one colour per phi (viridis: dark low phi, light
+// high phi, the scale in the legend); the solid branch (decreasing rate) solid with filled
+// markers, the liquid branch (increasing rate) dashed with open ones, constant-rate SL runs
+// dotted. The paper's Figs. 2-5.
 #include "figures/figures.hpp"
 #include "figures/labels.hpp"
 
@@ -19,19 +20,25 @@ void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize si
   }
   mus = labels::distinct(mus);
   phis = labels::distinct(phis);
-  const Axis x = log_axis(rates, "shear rate " + labels::rate), y = log_axis(S, "shear stress S");
+  const Axis x = log_axis(rates, "shear rate " + labels::rate, units::rate),
+             y = log_axis(S, "shear stress S", units::stress);
   auto [cols, rows] = panel_grid(mus.size());
   Canvas cv(path, size, cols, rows);
+  std::vector<int> colours;
+  for (std::size_t k = 0; k < phis.size(); ++k) colours.push_back(cv.sequential(k, phis.size()));
   for (double m : mus) {
-    cv.panel(x, y, "flow curves, " + labels::mu_is(m));
+    // The colour scale: every phi of the figure, so that the panels share one key.
     std::vector<LegendEntry> legend;
-    std::vector<bool> listed(phis.size(), false);
+    for (std::size_t k = 0; k < phis.size(); ++k) legend.push_back({labels::phi_is(phis[k]), colours[k], -1, 0, true});
+    legend.push_back({"solid branch", 1, 0, 1});
+    legend.push_back({"liquid branch", 1, 4, 2});
+    cv.panel(x, y, labels::mu_is(m), legend);
     for (const auto& c : r.flow_curves) {
       if (c.mu != m) continue;
-      const std::size_t k = labels::index_of(phis, c.phi);
-      const int colour = Canvas::colour(k);
+      const int colour = colours[labels::index_of(phis, c.phi)];
       const bool liquid = c.branch == analysis::Branch::liquid;
       const int style = c.branch == analysis::Branch::solid ? 1 : liquid ? 2 : 3;
+      const std::string series = fmt::format("phi={:g} {}", c.phi, analysis::name_of(c.branch));
       // One line per run file: samples at one (mu, phi) are separate sweeps, and a line
       // through all of them would zig-zag between samples at each rate.
       std::map<std::string, std::vector<const analysis::StatePoint*>> by_file;
@@ -39,15 +46,12 @@ void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize si
       for (const auto& [file, pts] : by_file) {
         std::vector<double> cx, cy, ce;
         for (const auto* p : pts) cx.push_back(p->rate), cy.push_back(p->S.value), ce.push_back(p->S.error);
-        cv.line(cx, cy, colour, style);
-        cv.points(cx, cy, ce, colour, liquid ? 4 : 0);
+        cv.line(series, cx, cy, colour, style);
+        cv.points(series, cx, cy, ce, colour, liquid ? 4 : 0);
       }
-      if (!listed[k]) legend.push_back({labels::phi_is(c.phi), colour, -1, 1}), listed[k] = true;
     }
-    legend.push_back({"solid branch", 1, 0, 1});
-    legend.push_back({"liquid branch", 1, 4, 2});
-    cv.legend(legend, false, true);
   }
+  cv.write_table(caption(FigureKind::flow_curves));
 }
 
 }  // namespace granular::figures

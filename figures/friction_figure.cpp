@@ -12,27 +12,33 @@ void draw_friction(const FitReport& r, const std::string& path, FigureSize size)
   for (const auto& f : r.friction) mus.push_back(f.mu), phis.push_back(f.phi), ratios.push_back(f.ratio.value);
   mus = labels::distinct(mus);
   Canvas cv(path, size);
-  cv.panel(linear_axis(phis, "area fraction " + labels::phi), linear_axis(ratios, "S / P", 0.1),
-           "macroscopic friction coefficient");
   std::vector<LegendEntry> legend;
+  std::vector<int> colours;
+  for (std::size_t k = 0; k < mus.size(); ++k) {
+    colours.push_back(cv.sequential(k, mus.size()));
+    legend.push_back({labels::mu_is(mus[k]), colours[k], -1, 0, true});
+  }
+  legend.push_back({"solid branch", 1, 0, 0});
+  legend.push_back({"liquid branch", 1, 4, 0});
+  legend.push_back({"solid-branch level", 1, -1, 2});
+  cv.panel(linear_axis(phis, "area fraction " + labels::phi), linear_axis(ratios, "S / P", units::none, 0.1), "",
+           legend);
   for (std::size_t k = 0; k < mus.size(); ++k) {
     for (bool liquid : {false, true}) {
       std::vector<double> px, py, pe;
       for (const auto& f : r.friction)
         if (f.mu == mus[k] && (f.branch == analysis::Branch::liquid) == liquid)
           px.push_back(f.phi), py.push_back(f.ratio.value), pe.push_back(f.ratio.error);
-      cv.points(px, py, pe, Canvas::colour(k), liquid ? 4 : 0);
+      cv.points(fmt::format("mu={:g} {}", mus[k], liquid ? "liquid" : "solid"), px, py, pe, colours[k], liquid ? 4 : 0);
     }
-    legend.push_back({labels::mu_is(mus[k]), Canvas::colour(k), 0, 0});
   }
   double lo = phis.front(), hi = phis.front();
   for (double p : phis) lo = std::min(lo, p), hi = std::max(hi, p);
   for (const auto& level : r.friction_solid)
     if (level.branch == analysis::Branch::solid)
-      cv.line({lo, hi}, {level.mean.value, level.mean.value}, Canvas::colour(labels::index_of(mus, level.mu)), 2, 1);
-  legend.push_back({"solid branch", 1, 0, 0});
-  legend.push_back({"liquid branch", 1, 4, 0});
-  cv.legend(legend, true, true);
+      cv.line(fmt::format("mu={:g} solid-branch level", level.mu), {lo, hi}, {level.mean.value, level.mean.value},
+              colours[labels::index_of(mus, level.mu)], 2, 1);
+  cv.write_table(caption(FigureKind::friction));
 }
 
 }  // namespace granular::figures

@@ -14,20 +14,27 @@ void draw_jammed_fraction(const FitReport& r, const std::string& path, FigureSiz
   if (phis.empty()) throw NoFigureData("no quasi-static samples in the run set");
   Axis x = linear_axis(phis, "area fraction " + labels::phi);
   Canvas cv(path, size);
-  cv.panel(x, {-0.05, 1.05, false, "jammed fraction f"}, "jammed fraction");
   std::vector<LegendEntry> legend;
+  std::vector<int> colours;
   for (std::size_t m = 0; m < r.jammed.size(); ++m) {
     const auto& j = r.jammed[m];
-    const int colour = Canvas::colour(m);
+    colours.push_back(cv.sequential(m, r.jammed.size()));
+    std::string text = labels::mu_is(j.mu);
+    if (j.phi_C) text += fmt::format(", {}_C = {:.4f}", labels::phi, j.phi_C->value);
+    legend.push_back({text, colours[m], Canvas::symbol(m), j.phi_C ? 1 : 0});
+  }
+  cv.panel(x, {-0.05, 1.05, false, "jammed fraction f"}, "", legend);
+  for (std::size_t m = 0; m < r.jammed.size(); ++m) {
+    const auto& j = r.jammed[m];
+    const int colour = colours[m];
+    const std::string series = fmt::format("mu={:g}", j.mu);
     std::vector<double> px, py, pe;
     for (const auto& p : j.points) {
       const double f = p.f();
       px.push_back(p.phi), py.push_back(f), pe.push_back(p.samples > 0 ? std::sqrt(f * (1 - f) / p.samples) : 0.0);
     }
-    cv.points(px, py, pe, colour, Canvas::symbol(m));
-    std::string text = labels::mu_is(j.mu);
+    cv.points(series + " f", px, py, pe, colour, Canvas::symbol(m));
     if (j.phi_C) {
-      text += fmt::format(", {}_C = {:.4f}", labels::phi, j.phi_C->value);
       std::vector<double> lx, ly;
       if (j.width && j.width->value > 0) {
         for (int i = 0; i <= 200; ++i) {
@@ -38,12 +45,11 @@ void draw_jammed_fraction(const FitReport& r, const std::string& path, FigureSiz
         lx = {x.min, j.phi_C->value, j.phi_C->value, x.max};
         ly = {0, 0, 1, 1};
       }
-      cv.line(lx, ly, colour, 1);
+      cv.line(series + " fitted step", lx, ly, colour, 1);
     }
-    legend.push_back({text, colour, Canvas::symbol(m), j.phi_C ? 1 : 0});
   }
-  cv.line({x.min, x.max}, {0.5, 0.5}, 10, 3, 1);
-  cv.legend(legend, false, true);
+  cv.line("f=1/2", {x.min, x.max}, {0.5, 0.5}, 10, 3, 1);
+  cv.write_table(caption(FigureKind::jammed_fraction));
 }
 
 }  // namespace granular::figures

@@ -30,11 +30,18 @@ void draw_liquid_collapse(const FitReport& r, const std::string& path, FigureSiz
       ys.push_back(m->phi_L.value - p.phi), ss.push_back(scaled(p, true, p.S.value)), ps.push_back(scaled(p, false, p.P.value));
   Axis x = log_axis(ys, labels::phi + "_L(" + labels::mu + ") - " + labels::phi);
   Canvas cv(path, size, 2, 1);
+  std::vector<int> colours;
+  for (std::size_t k = 0; k < f.per_mu.size(); ++k) colours.push_back(cv.sequential(k, f.per_mu.size()));
   for (int which = 0; which < 2; ++which) {
     const bool S = which == 0;
-    cv.panel(x, log_axis(S ? ss : ps, S ? "S / (B_S " + labels::rate + "²)" : "P / (B_P " + labels::rate + "²)"),
-             S ? "liquid branch: S" : "liquid branch: P");
+    const double C = S ? f.C_S.value : f.C_P.value;
     std::vector<LegendEntry> legend;
+    for (std::size_t k = 0; k < f.per_mu.size(); ++k)
+      legend.push_back({labels::mu_is(f.per_mu[k].mu), colours[k], Canvas::symbol(k), 0});
+    legend.push_back({fmt::format("{:.3g} x^-{:.2f}", C, f.lambda.value), 1, -1, 2});
+    // S / (B rate^2) is in units of k_n / sigma_0 over rate^2 units: m / sigma_0 (docs/MODEL.md section 1).
+    cv.panel(x, log_axis(S ? ss : ps, S ? "S / (B_S " + labels::rate + "²)" : "P / (B_P " + labels::rate + "²)", "m/sigma_0"),
+             S ? "liquid branch: S" : "liquid branch: P", legend);
     for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
       const auto& m = f.per_mu[k];
       std::vector<double> px, py, pe;
@@ -44,19 +51,16 @@ void draw_liquid_collapse(const FitReport& r, const std::string& path, FigureSiz
           py.push_back(scaled(p, S, S ? p.S.value : p.P.value));
           pe.push_back(scaled(p, S, S ? p.S.error : p.P.error));
         }
-      cv.points(px, py, pe, Canvas::colour(k), Canvas::symbol(k));
-      legend.push_back({labels::mu_is(m.mu), Canvas::colour(k), Canvas::symbol(k), 0});
+      cv.points(fmt::format("mu={:g}", m.mu), px, py, pe, colours[k], Canvas::symbol(k));
     }
-    const double C = S ? f.C_S.value : f.C_P.value;
     std::vector<double> lx, ly;
     for (int i = 0; i <= 50; ++i) {
       const double t = std::log10(x.min) + (std::log10(x.max) - std::log10(x.min)) * i / 50.0;
       lx.push_back(std::pow(10.0, t)), ly.push_back(C * std::pow(lx.back(), -f.lambda.value));
     }
-    cv.line(lx, ly, 1, 2, 1.5);
-    legend.push_back({fmt::format("{:.3g} x^-{:.2f}", C, f.lambda.value), 1, -1, 2});
-    cv.legend(legend, true, true);
+    cv.line("fit C y^-lambda", lx, ly, 1, 2, 1.5);
   }
+  cv.write_table(caption(FigureKind::liquid_collapse));
 }
 
 }  // namespace granular::figures

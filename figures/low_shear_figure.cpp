@@ -12,32 +12,32 @@ void draw_low_shear(const FitReport& r, const std::string& path, FigureSize size
       if (*m && (*m)->S.value > 0) mus.push_back(l.mu), phis.push_back(l.phi), S.push_back((*m)->S.value);
   if (S.empty()) throw NoFigureData("no low-shear limits with S > 0");
   mus = labels::distinct(mus);
-  const Axis x = linear_axis(phis, "area fraction " + labels::phi), y = log_axis(S, "shear stress S");
+  const Axis x = linear_axis(phis, "area fraction " + labels::phi), y = log_axis(S, "shear stress S", units::stress);
   auto [cols, rows] = panel_grid(mus.size());
   Canvas cv(path, size, cols, rows);
   using Field = std::optional<analysis::MethodLimit> analysis::LowShearLimit::*;
   struct Method {
-    const char* name;
+    const char *name, *series;
     Field field;
     int colour, symbol;
   };
-  const Method methods[] = {{"SL (smallest rate)", &analysis::LowShearLimit::SL, 2, 0},
-                            {"QS", &analysis::LowShearLimit::QS, 3, 5},
-                            {"SC", &analysis::LowShearLimit::SC, 4, 6}};
+  const Method methods[] = {{"SL (smallest rate)", "SL", &analysis::LowShearLimit::SL, 2, 0},
+                            {"QS", "QS", &analysis::LowShearLimit::QS, 3, 5},
+                            {"SC", "SC", &analysis::LowShearLimit::SC, 4, 6}};
   for (double m : mus) {
-    cv.panel(x, y, "low-shear limits, " + labels::mu_is(m));
     std::vector<LegendEntry> legend;
+    for (const auto& method : methods) legend.push_back({method.name, method.colour, method.symbol, 0});
+    cv.panel(x, y, labels::mu_is(m), legend);
     for (const auto& method : methods) {
       std::vector<double> px, py, pe;
       for (const auto& l : r.low_shear)
         if (l.mu == m)
           if (const auto& v = l.*(method.field)) px.push_back(l.phi), py.push_back(v->S.value), pe.push_back(v->S.error);
       if (px.empty()) continue;
-      cv.points(px, py, pe, method.colour, method.symbol);
-      legend.push_back({method.name, method.colour, method.symbol, 0});
+      cv.points(method.series, px, py, pe, method.colour, method.symbol);
     }
-    cv.legend(legend, false, true);
   }
+  cv.write_table(caption(FigureKind::low_shear));
 }
 
 }  // namespace granular::figures

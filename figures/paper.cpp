@@ -123,7 +123,9 @@ PaperResult run_paper(const PaperOptions& options) {
   }
 
   // One read and analysis: the figures, then fit.json and report.md embedding them.
-  const auto fitted = fit_with_figures({runs_root.string()}, o.dir, o.analysis, o.size);
+  std::vector<std::string> extensions = {"png", "pdf"};
+  if (o.svg) extensions.push_back("svg");
+  const auto fitted = fit_with_figures({runs_root.string()}, o.dir, o.analysis, o.size, extensions);
   result.figures = fitted.figures.files;
   result.skipped = fitted.figures.skipped;
   result.fitted = true;

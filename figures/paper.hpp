@@ -21,6 +21,7 @@ struct PaperOptions {
   std::string executable;     // the `granular` binary that runs each run (default: this process)
   bool dry_run = false;       // print the plan and its cost, run nothing
   FigureSize size{800, 600};
+  bool svg = false;  // also write each figure as SVG (PNG and PDF always)
   analysis::AnalysisOptions analysis;
   bool s_threshold_given = false;  // --s-threshold: overrides the scale's analysis.toml
   std::string command_line;

@@ -1,9 +1,9 @@
-// The phase diagram (paper Fig. 8): phi_C(mu), phi_S(mu), phi_L(mu) with error bars against
-// mu, over the hysteresis area alpha(mu, phi) as a grey map (white 0, black the largest alpha)
-// with the alpha = alpha_th contour. Each measured (mu, phi) owns the cell between the
-// midpoints to its neighbours (in mu, not beyond the
-// outermost mu measured); grid points without a sweep count as alpha = 0 for the contour.
+// The phase diagram in the paper's form (its Fig. 8): the hysteresis area alpha(mu, phi) as a
+// grey scale (white 0, black the largest alpha) over the state points that were measured, the
+// region alpha > alpha_th enclosed by PLplot's contour of that grid, and phi_C(mu), phi_S(mu),
+// phi_L(mu) with their error bars (docs/MODEL.md section 6).
 #include <algorithm>
+#include <map>
 
 #include "figures/figures.hpp"
 #include "figures/labels.hpp"
@@ -11,81 +11,114 @@
 namespace granular::figures {
 
 namespace {
-// Cell edges around sorted values: midpoints, and half a spacing beyond the ends.
-std::vector<double> edges(const std::vector<double>& v) {
+// Cell edges around sorted values: midpoints, and half a spacing beyond the ends, so that
+// every value sits in the middle of its cell.
+std::vector<double> edges(const std::vector<double>& v, double lone_half) {
   std::vector<double> e(v.size() + 1);
-  const double half = v.size() > 1 ? (v[1] - v[0]) / 2 : 0.05 * std::max(1.0, std::abs(v[0]));
-  e.front() = v.front() - half;
+  if (v.size() == 1) return {v[0] - lone_half, v[0] + lone_half};
+  e.front() = v.front() - (v[1] - v[0]) / 2;
   for (std::size_t i = 1; i < v.size(); ++i) e[i] = (v[i - 1] + v[i]) / 2;
-  e.back() = v.back() + (v.size() > 1 ? (v.back() - v[v.size() - 2]) / 2 : half);
+  e.back() = v.back() + (v.back() - v[v.size() - 2]) / 2;
   return e;
 }
+
+// alpha of one mu column at phi: linear between its measured phi, its end value beyond them
+// (the contour then never crosses a column outside the phi it measured).
+double column_value(const std::vector<std::pair<double, double>>& col, double phi) {
+  if (phi <= col.front().first) return col.front().second;
+  if (phi >= col.back().first) return col.back().second;
+  const auto it = std::lower_bound(col.begin(), col.end(), phi, [](const auto& p, double x) { return p.first < x; });
+  const auto& [p1, a1] = *it;
+  const auto& [p0, a0] = *(it - 1);
+  return a0 + (a1 - a0) * (phi - p0) / (p1 - p0);
+}
 }  // namespace
+
+PhaseGrid phase_grid(const std::vector<analysis::HysteresisArea>& areas) {
+  PhaseGrid g;
+  std::map<double, std::vector<std::pair<double, double>>> columns;
+  for (const auto& h : areas) columns[h.mu].push_back({h.phi, h.alpha.value}), g.phi.push_back(h.phi);
+  g.phi = labels::distinct(g.phi);
+  for (auto& [mu, col] : columns) {
+    std::sort(col.begin(), col.end());
+    g.mu.push_back(mu);
+    std::vector<double> z;
+    for (double p : g.phi) z.push_back(column_value(col, p));
+    g.alpha.push_back(std::move(z));
+  }
+  return g;
+}
 
 void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize size) {
   std::vector<double> mus, phis;
   for (const auto& row : r.per_mu)
     for (const auto* e : {&row.phi_C, &row.phi_S, &row.phi_L})
       if (*e) mus.push_back(row.mu), phis.push_back((*e)->value);
-  for (const auto& h : r.hysteresis) mus.push_back(h.mu), phis.push_back(h.phi);
-  if (mus.empty()) throw NoFigureData("no phi_C, phi_S, phi_L or hysteresis area in the report");
-  const std::vector<double> hmu = [&] {
-    std::vector<double> v;
-    for (const auto& h : r.hysteresis) v.push_back(h.mu);
-    return labels::distinct(v);
-  }();
-  const std::vector<double> hphi = [&] {
-    std::vector<double> v;
-    for (const auto& h : r.hysteresis) v.push_back(h.phi);
-    return labels::distinct(v);
-  }();
-  std::vector<double> xr = mus, yr = phis;
-  if (!hmu.empty()) {
-    const auto ep = edges(hphi);
-    yr.push_back(ep.front()), yr.push_back(ep.back());
-  }
-  Axis x = linear_axis(xr, "friction coefficient " + labels::mu, 0.03);
-  Axis y = linear_axis(yr, "area fraction " + labels::phi, 0.03);
-  Canvas cv(path, size);
-  cv.panel(x, y, "phase diagram");
-  std::vector<LegendEntry> legend;
-  if (!r.hysteresis.empty()) {
-    double alpha_max = 0;
-    for (const auto& h : r.hysteresis) alpha_max = std::max(alpha_max, h.alpha.value);
-    // The mu cells stop at the outermost measured mu: no map is drawn beyond the data.
-    auto em = edges(hmu);
-    em.front() = hmu.front(), em.back() = hmu.back();
-    const auto ep = edges(hphi);
-    std::vector<std::vector<double>> grid(hmu.size(), std::vector<double>(hphi.size(), 0.0));
-    for (const auto& h : r.hysteresis) {
-      const std::size_t i = labels::index_of(hmu, h.mu), j = labels::index_of(hphi, h.phi);
-      grid[i][j] = h.alpha.value;
-      cv.grey_cell(em[i], em[i + 1], ep[j], ep[j + 1], alpha_max > 0 ? std::max(0.0, h.alpha.value) / alpha_max : 0);
+  if (mus.empty() && r.hysteresis.empty()) throw NoFigureData("no phi_C, phi_S, phi_L or hysteresis area in the report");
+  // Each measured (mu, phi) owns the cell between the midpoints to its neighbours: in mu among
+  // the mu measured, in phi among the phi measured at that mu.
+  std::vector<double> hmu;
+  for (const auto& h : r.hysteresis) hmu.push_back(h.mu);
+  hmu = labels::distinct(hmu);
+  const auto em = edges(hmu.empty() ? std::vector<double>{0.0} : hmu, 0.05);
+  struct Cell {
+    double x0, x1, y0, y1;
+    const analysis::HysteresisArea* h;
+  };
+  std::vector<Cell> cells;
+  double alpha_max = 0;
+  for (std::size_t i = 0; i < hmu.size(); ++i) {
+    std::vector<const analysis::HysteresisArea*> col;
+    for (const auto& h : r.hysteresis)
+      if (h.mu == hmu[i]) col.push_back(&h);
+    std::sort(col.begin(), col.end(), [](auto* a, auto* b) { return a->phi < b->phi; });
+    std::vector<double> cp;
+    for (auto* h : col) cp.push_back(h->phi);
+    const auto ep = edges(cp, 0.002);
+    for (std::size_t j = 0; j < col.size(); ++j) {
+      cells.push_back({em[i], em[i + 1], ep[j], ep[j + 1], col[j]});
+      alpha_max = std::max(alpha_max, col[j]->alpha.value);
+      mus.push_back(em[i]), mus.push_back(em[i + 1]), phis.push_back(ep[j]), phis.push_back(ep[j + 1]);
     }
-    cv.redraw_box();
-    const double th = r.options.alpha_threshold;
-    cv.contour(hmu, hphi, grid, th, 3);
-    legend.push_back({fmt::format("{} (grey: 0 to {:.2g})", labels::alpha, alpha_max), 10, 1, 0});
-    legend.push_back({fmt::format("{} = {:g}", labels::alpha, th), 3, -1, 1});
   }
+  const Axis x = linear_axis(mus, "friction coefficient " + labels::mu, units::none, 0.02);
+  const Axis y = linear_axis(phis, "area fraction " + labels::phi, units::none, 0.03);
+  const double th = r.options.alpha_threshold;
   struct Series {
     const char* name;
+    const char* label;
     std::optional<analysis::Estimate> analysis::PerMuRow::*field;
     int colour, symbol;
   };
-  const Series series[] = {{"φ_C", &analysis::PerMuRow::phi_C, 2, 0},
-                           {"φ_S", &analysis::PerMuRow::phi_S, 4, 1},
-                           {"φ_L", &analysis::PerMuRow::phi_L, 6, 2}};
+  const Series series[] = {{"phi_C", "φ_C", &analysis::PerMuRow::phi_C, 2, 0},
+                           {"phi_S", "φ_S", &analysis::PerMuRow::phi_S, 3, 1},
+                           {"phi_L", "φ_L", &analysis::PerMuRow::phi_L, 4, 2}};
+  std::vector<LegendEntry> legend;
+  for (const auto& s : series)
+    for (const auto& row : r.per_mu)
+      if (row.*(s.field)) {
+        legend.push_back({s.label, s.colour, s.symbol, 1});
+        break;
+      }
+  const PhaseGrid grid = phase_grid(r.hysteresis);
+  const bool contour = grid.mu.size() >= 2 && grid.phi.size() >= 2;
+  if (contour) legend.push_back({fmt::format("{} = {:g}", labels::alpha, th), 1, -1, 1});
+  const GreyScale grey{labels::alpha, alpha_max > 0 ? alpha_max : 1.0};
+  Canvas cv(path, size);
+  cv.panel(x, y, "", legend, cells.empty() ? nullptr : &grey);
+  for (const auto& c : cells)
+    cv.grey_cell("alpha", c.x0, c.x1, c.y0, c.y1, c.h->mu, c.h->phi, c.h->alpha.value, c.h->alpha.error, grey.max);
+  if (!cells.empty()) cv.redraw_box();
+  if (contour) cv.contour("alpha_th", grid.mu, grid.phi, grid.alpha, th, 1);
   for (const auto& s : series) {
     std::vector<double> px, py, pe;
     for (const auto& row : r.per_mu)
       if (const auto& e = row.*(s.field)) px.push_back(row.mu), py.push_back(e->value), pe.push_back(e->error);
     if (px.empty()) continue;
-    cv.line(px, py, s.colour, 1, 1.5);
-    cv.points(px, py, pe, s.colour, s.symbol);
-    legend.push_back({s.name, s.colour, s.symbol, 1});
+    cv.line(s.name, px, py, s.colour, 1, 1.5);
+    cv.points(s.name, px, py, pe, s.colour, s.symbol);
   }
-  cv.legend(legend, true, true);
+  cv.write_table(caption(FigureKind::phase_diagram));
 }
 
 }  // namespace granular::figures

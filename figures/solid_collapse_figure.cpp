@@ -27,10 +27,17 @@ void draw_solid_collapse(const FitReport& r, const std::string& path, FigureSize
     }
   Axis x = log_axis(xs, labels::phi + " - " + labels::phi + "_S(" + labels::mu + ")");
   Canvas cv(path, size, 2, 1);
+  std::vector<int> colours;
+  for (std::size_t k = 0; k < f.per_mu.size(); ++k) colours.push_back(cv.sequential(k, f.per_mu.size()));
   for (int which = 0; which < 2; ++which) {
     const bool S = which == 0;
-    cv.panel(x, log_axis(S ? ss : ps, S ? "S / A(" + labels::mu + ")" : "P"), S ? "solid branch: S / A" : "solid branch: P");
+    const double c = S ? f.c_S.value : f.c_P.value;
     std::vector<LegendEntry> legend;
+    for (std::size_t k = 0; k < f.per_mu.size(); ++k)
+      legend.push_back({labels::mu_is(f.per_mu[k].mu), colours[k], Canvas::symbol(k), 0});
+    legend.push_back({fmt::format("{:.3g} x^{:.2f}", c, f.beta.value), 1, -1, 2});
+    cv.panel(x, log_axis(S ? ss : ps, S ? "S / A(" + labels::mu + ")" : "P", units::stress),
+             S ? "solid branch: S / A" : "solid branch: P", legend);
     for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
       const auto& m = f.per_mu[k];
       const double A = m.A ? m.A->value : 1.0;
@@ -41,19 +48,16 @@ void draw_solid_collapse(const FitReport& r, const std::string& path, FigureSize
           py.push_back(S ? p.S.value / A : p.P.value);
           pe.push_back(S ? p.S.error / A : p.P.error);
         }
-      cv.points(px, py, pe, Canvas::colour(k), Canvas::symbol(k));
-      legend.push_back({labels::mu_is(m.mu), Canvas::colour(k), Canvas::symbol(k), 0});
+      cv.points(fmt::format("mu={:g}", m.mu), px, py, pe, colours[k], Canvas::symbol(k));
     }
-    const double c = S ? f.c_S.value : f.c_P.value;
     std::vector<double> lx, ly;
     for (int i = 0; i <= 50; ++i) {
       const double t = std::log10(x.min) + (std::log10(x.max) - std::log10(x.min)) * i / 50.0;
       lx.push_back(std::pow(10.0, t)), ly.push_back(c * std::pow(lx.back(), f.beta.value));
     }
-    cv.line(lx, ly, 1, 2, 1.5);
-    legend.push_back({fmt::format("{:.3g} x^{:.2f}", c, f.beta.value), 1, -1, 2});
-    cv.legend(legend, false, true);
+    cv.line("fit c x^beta", lx, ly, 1, 2, 1.5);
   }
+  cv.write_table(caption(FigureKind::solid_collapse));
 }
 
 }  // namespace granular::figures

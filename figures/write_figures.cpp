@@ -25,17 +25,22 @@ void write_figure(FigureKind kind, const FitReport& r, const std::string& path, 
   }
 }
 
-WrittenFigures write_all_figures(const FitReport& r, const std::string& dir, FigureSize size, const std::string& extension) {
+WrittenFigures write_all_figures(const FitReport& r, const std::string& dir, FigureSize size,
+                                 const std::vector<std::string>& extensions) {
   std::filesystem::create_directories(dir);
   WrittenFigures out;
   for (FigureKind k : all_figure_kinds()) {
-    const std::string path = (std::filesystem::path(dir) / (file_stem(k) + "." + extension)).string();
+    const auto stem = std::filesystem::path(dir) / file_stem(k);
     try {
-      write_figure(k, r, path, size);
-      out.files.push_back(path);
+      for (const auto& ext : extensions) {
+        const std::string path = stem.string() + "." + ext;
+        write_figure(k, r, path, size);
+        out.files.push_back(path);
+      }
     } catch (const NoFigureData& e) {
       out.skipped.emplace_back(cli_name(k), e.what());
-      std::filesystem::remove(path);  // a figure of an earlier fit would be embedded as if current
+      // A figure of an earlier fit would be embedded as if current.
+      for (const char* ext : {".png", ".pdf", ".svg", ".csv"}) std::filesystem::remove(stem.string() + ext);
     }
   }
   return out;

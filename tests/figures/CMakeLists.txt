@@ -2,7 +2,7 @@
 # only its first element): every test here is "figures", plus "unit" or "pipeline" (the tiny scale end to end, seconds).
 set_property(DIRECTORY PROPERTY LABELS figures)
 find_package(PNG REQUIRED)
-add_executable(test_figures test_figures.cpp test_figure_kinds.cpp test_scale_analysis.cpp)
+add_executable(test_figures test_figures.cpp test_figure_files.cpp test_figure_kinds.cpp test_scale_analysis.cpp)
 target_include_directories(test_figures PRIVATE ${CMAKE_SOURCE_DIR}/tests/analysis)
 target_link_libraries(test_figures granular_figures granular_h5md PNG::PNG granular_test_main)
 gtest_discover_tests(test_figures PROPERTIES LABELS unit)

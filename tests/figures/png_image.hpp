@@ -1,5 +1,6 @@
 // Reads a PNG file back with libpng for the figure tests: its size and its RGB pixels.
 #pragma once
+#include <algorithm>
 #include <png.h>
 
 #include <cstdio>
@@ -18,6 +19,15 @@ struct Image {
     std::size_t n = 0;
     for (std::size_t i = 0; i + 2 < rgb.size(); i += 3)
       if (std::abs(rgb[i] - r) <= tol && std::abs(rgb[i + 1] - g) <= tol && std::abs(rgb[i + 2] - b) <= tol) ++n;
+    return n;
+  }
+  // Pixels whose channels differ by more than `spread` (not white, black or grey).
+  std::size_t count_coloured(int spread) const {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i + 2 < rgb.size(); i += 3) {
+      const int hi = std::max({rgb[i], rgb[i + 1], rgb[i + 2]}), lo = std::min({rgb[i], rgb[i + 1], rgb[i + 2]});
+      n += hi - lo > spread;
+    }
     return n;
   }
 };

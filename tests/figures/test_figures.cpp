@@ -70,8 +70,8 @@ TEST_F(Figures, EachKindIsAPngOfTheRequestedSizeWithItsDataDrawn) {
     const std::size_t white = img.count(255, 255, 255, 8);
     EXPECT_GT(pixels - white, pixels / 50) << "almost blank";
     EXPECT_GT(white, pixels / 4) << "no white background";
-    // The first data series is drawn in the palette's first colour (Canvas::colour(0)).
-    EXPECT_GT(img.count(31, 119, 180, 30), 30u) << "first series not drawn";
+    // The data are drawn in colour (Okabe-Ito or viridis): some pixels far from any grey.
+    EXPECT_GT(img.count_coloured(60), 30u) << "no data series drawn in colour";
   }
   fs::remove_all(dir);
 }
@@ -95,7 +95,7 @@ TEST_F(Figures, SizeAndFormatFollowTheRequest) {
 
 TEST_F(Figures, ReportEmbedsTheFiguresWrittenBesideIt) {
   const std::string dir = analysis::synth::fresh_dir("figures_report");
-  const WrittenFigures w = write_all_figures(*report_, dir, {480, 360});
+  const WrittenFigures w = write_all_figures(*report_, dir, {480, 360}, {"png"});
   EXPECT_EQ(w.files.size(), all_figure_kinds().size());
   EXPECT_TRUE(w.skipped.empty());
   analysis::AnalysisOptions o;
@@ -122,7 +122,7 @@ TEST_F(Figures, FitWithFiguresDrawsAndEmbedsEveryKind) {
   analysis::AnalysisOptions o;
   o.fit.bootstrap = 0;
   const FitWithFigures f = fit_with_figures({*runs_dir_}, dir, o, {400, 300});
-  EXPECT_EQ(f.figures.files.size(), all_figure_kinds().size());
+  EXPECT_EQ(f.figures.files.size(), 2 * all_figure_kinds().size());  // PNG and PDF
   const std::string md = slurp(dir + "/report.md");
   for (FigureKind k : all_figure_kinds()) {
     const std::string png = file_stem(k) + ".png";
