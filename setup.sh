@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libhdf5-dev hdf5-tools libceres-dev libgoogle-glog-dev
   libosmesa6-dev libegl-dev libegl1-mesa-dev libgl-dev libgles-dev libpng-dev
   libgtest-dev libgmock-dev libplplot-dev plplot-driver-cairo
+  libfreetype-dev fonts-dejavu-core
   libcli11-dev libtomlplusplus-dev libfmt-dev libspdlog-dev nlohmann-json3-dev
   libopenmpi-dev openmpi-bin lammps
   python3-h5py python3-ase python3-numpy

@@ -2,7 +2,12 @@
 
 #include <plstream.h>
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <array>
+#include <deque>
+#include <sstream>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -105,7 +110,7 @@ double Canvas::ty(double y) const { return y_.log ? std::log10(y) : y; }
 double Canvas::legend_width_mm(const std::vector<LegendEntry>& legend, const GreyScale* grey) const {
   std::size_t chars = 0;
   for (const auto& e : legend) chars = std::max(chars, glyph_count(e.text));
-  double w = legend.empty() ? 0 : (chars * 0.62 + 5.5) * char_mm_ * 0.85;
+  double w = legend.empty() ? 0 : (chars * 0.6 + 5.0) * char_mm_ * 0.85;
   if (grey) w = std::max(w, (glyph_count(grey->label) * 0.62 + 2) * char_mm_ * 0.85);
   return w;
 }
@@ -123,16 +128,16 @@ void Canvas::panel(const Axis& x, const Axis& y, const std::string& title, const
   pls_->gspa(x0, x1, y0, y1);
   const double w = x1 - x0, h = y1 - y0, c = char_mm_;
   const double right = legend.empty() && !grey ? 1.5 * c : legend_width_mm(legend, grey) + 1.5 * c;
-  const double left = 5.2 * c, bottom = 3.4 * c, top = title.empty() ? 1.2 * c : 2.2 * c;
-  pls_->svpa(std::min(left, 0.3 * w), std::max(w - right, 0.45 * w), std::min(bottom, 0.3 * h), h - std::min(top, 0.2 * h));
+  const double left = 5.2 * c, bottom = 4.0 * c, top = title.empty() ? 1.2 * c : 2.2 * c;
+  const double vx0 = std::min(left, 0.3 * w), vx1 = std::max(w - right, 0.45 * w);
+  const double vy0 = std::min(bottom, 0.3 * h), vy1 = h - std::min(top, 0.2 * h);
+  pls_->svpa(vx0, vx1, vy0, vy1);
   pls_->wind(tx(x.min), tx(x.max), ty(y.min), ty(y.max));
   redraw_box();
-  pls_->mtex("b", 2.4, 0.5, 0.5, x.label.c_str());
+  pls_->mtex("b", x.log ? 3.2 : 2.8, 0.5, 0.5, x.label.c_str());
   pls_->mtex("l", 3.9, 0.5, 0.5, y.label.c_str());
   if (!title.empty()) pls_->mtex("t", 0.7, 0.5, 0.5, title.c_str());
-  PLFLT vx0, vx1, vy0, vy1;
-  pls_->gvpd(vx0, vx1, vy0, vy1);
-  if (!legend.empty()) draw_legend(legend, (vx1 - vx0) * w);
+  if (!legend.empty()) draw_legend(legend, vx1 - vx0, vx1 / w, 1 - vy1 / h);
   if (grey) draw_grey_scale(*grey);
 }
 
@@ -219,7 +224,7 @@ void Canvas::line(const std::string& series, const std::vector<double>& x, const
   pls_->width(1);
 }
 
-void Canvas::draw_legend(const std::vector<LegendEntry>& entries, double viewport_width_mm) {
+void Canvas::draw_legend(const std::vector<LegendEntry>& entries, double viewport_width_mm, double left, double top) {
   const int n = int(entries.size());
   std::vector<PLINT> opt(n), text_colours(n, 1), line_colours(n), line_styles(n), symbol_colours(n), symbol_numbers(n, 1);
   std::vector<PLINT> box_colours(n, 0), box_patterns(n, 0);
@@ -236,10 +241,13 @@ void Canvas::draw_legend(const std::vector<LegendEntry>& entries, double viewpor
     texts[i] = e.text.c_str();
   }
   PLFLT w = 0, h = 0;
-  // The key's sample is 3.5 characters wide whatever the plot's width.
-  const double plot_width = 3.5 * char_mm_ / std::max(viewport_width_mm, 1.0);
-  const PLINT pos = PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT | PL_POSITION_RIGHT | PL_POSITION_TOP;
-  pls_->legend(&w, &h, 0, pos, 0.015, 0.0, plot_width, 0, 1, 1, 0, 0, n, opt.data(), 0.8, 0.85, 1.9, 0.0,
+  // The key's sample is 2 characters wide (PLplot takes it in sub-page units here).
+  PLFLT x0, x1, y0, y1;
+  pls_->gspa(x0, x1, y0, y1);
+  const double plot_width = 2.0 * char_mm_ / std::max(x1 - x0, 1.0) + 0 * viewport_width_mm;
+  // Placed in the sub-page, its top-left corner just right of the plot box's top-right one.
+  const PLINT pos = PL_POSITION_INSIDE | PL_POSITION_SUBPAGE | PL_POSITION_LEFT | PL_POSITION_TOP;
+  pls_->legend(&w, &h, 0, pos, left + 0.01, top, plot_width, 0, 1, 1, 0, 0, n, opt.data(), 0.8, 0.85, 1.9, 0.0,
                text_colours.data(), texts.data(), box_colours.data(), box_patterns.data(), box_scales.data(),
                box_widths.data(), line_colours.data(), line_styles.data(), line_widths.data(), symbol_colours.data(),
                symbol_scales.data(), symbol_numbers.data(), symbols.data());
@@ -275,56 +283,100 @@ void Canvas::grey_cell(const std::string& series, double x0, double x1, double y
 }
 
 namespace {
-// plcont hands every vertex it draws to the transformation, in order along each line: the
-// recorder keeps them (a jump of more than one grid cell starts a new line).
-struct ContourTrace {
-  PLcGrid grid;
-  std::vector<Canvas::Polyline> lines;
-  double last_i = -10, last_j = -10;
-};
-void trace(PLFLT i, PLFLT j, PLFLT* tx, PLFLT* ty, PLPointer data) {
-  auto* t = static_cast<ContourTrace*>(data);
-  plcallback::tr1(i, j, tx, ty, &t->grid);
-  if (t->lines.empty() || std::abs(i - t->last_i) > 1.0 + 1e-9 || std::abs(j - t->last_j) > 1.0 + 1e-9)
-    t->lines.emplace_back();
-  t->lines.back().x.push_back(*tx);
-  t->lines.back().y.push_back(*ty);
-  t->last_i = i, t->last_j = j;
+// plcont draws a contour as one straight segment per grid cell. It runs here on a second
+// stream into PLplot's own SVG device, whose page maps the grid's window linearly onto
+// kTracePage units, and the segments are read back and joined end to end into lines.
+constexpr double kTracePage = 100000;
+
+std::vector<std::array<double, 4>> contour_segments(const std::vector<const PLFLT*>& rows, int nx, int ny, PLcGrid& grid,
+                                                    double level, double x0, double x1, double y0, double y1) {
+  static int counter = 0;
+  const auto file = std::filesystem::temp_directory_path() /
+                    fmt::format("granular_contour_{}_{}.svg", static_cast<long>(::getpid()), ++counter);
+  {
+    plstream trace;
+    trace.sdev("svg");
+    trace.sfnam(file.string().c_str());
+    trace.spage(0, 0, PLINT(kTracePage), PLINT(kTracePage), 0, 0);
+    trace.init();
+    trace.adv(0);
+    trace.vpor(0, 1, 0, 1);
+    trace.wind(x0, x1, y0, y1);
+    PLFLT clevel[1] = {level};
+    trace.cont(rows.data(), nx, ny, 1, nx, 1, ny, clevel, 1, plcallback::tr1, &grid);
+  }  // the stream's end writes the file
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  in.close();
+  std::filesystem::remove(file);
+  std::vector<std::array<double, 4>> segments;
+  const std::string svg = text.str();
+  for (std::size_t p = 0; (p = svg.find("points=\"", p)) != std::string::npos;) {
+    p += 8;
+    std::istringstream pts(svg.substr(p, svg.find('"', p) - p));
+    std::vector<double> v;
+    double a, b;
+    char comma;
+    while (pts >> a >> comma >> b) v.push_back(x0 + (x1 - x0) * a / kTracePage), v.push_back(y0 + (y1 - y0) * b / kTracePage);
+    for (std::size_t k = 0; k + 3 < v.size(); k += 2) segments.push_back({v[k], v[k + 1], v[k + 2], v[k + 3]});
+  }
+  return segments;
+}
+
+// Joins segments that share an end (to the SVG's precision) into polylines.
+std::vector<Polyline> join(std::vector<std::array<double, 4>> segs, double tol_x, double tol_y) {
+  std::vector<Polyline> lines;
+  std::vector<bool> used(segs.size(), false);
+  auto same = [&](double ax, double ay, double bx, double by) { return std::abs(ax - bx) <= tol_x && std::abs(ay - by) <= tol_y; };
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    if (used[s]) continue;
+    used[s] = true;
+    std::deque<std::pair<double, double>> l = {{segs[s][0], segs[s][1]}, {segs[s][2], segs[s][3]}};
+    for (bool grown = true; grown;) {
+      grown = false;
+      for (std::size_t t = 0; t < segs.size(); ++t) {
+        if (used[t]) continue;
+        const auto& g = segs[t];
+        const auto b = l.back(), f = l.front();
+        if (same(b.first, b.second, g[0], g[1])) l.push_back({g[2], g[3]});
+        else if (same(b.first, b.second, g[2], g[3])) l.push_back({g[0], g[1]});
+        else if (same(f.first, f.second, g[2], g[3])) l.push_front({g[0], g[1]});
+        else if (same(f.first, f.second, g[0], g[1])) l.push_front({g[2], g[3]});
+        else continue;
+        used[t] = grown = true;
+      }
+    }
+    Polyline out;
+    for (const auto& [x, y] : l) out.x.push_back(x), out.y.push_back(y);
+    lines.push_back(std::move(out));
+  }
+  return lines;
 }
 }  // namespace
 
-std::vector<Canvas::Polyline> Canvas::contour(const std::string& series, const std::vector<double>& x,
-                                              const std::vector<double>& y, const std::vector<std::vector<double>>& z,
-                                              double level, int colour) {
+std::vector<Polyline> contour_lines(const std::vector<double>& x, const std::vector<double>& y,
+                                    const std::vector<std::vector<double>>& z, double level) {
   const int nx = int(x.size()), ny = int(y.size());
   if (nx < 2 || ny < 2) return {};
-  std::vector<double> gx(nx), gy(ny);
-  for (int i = 0; i < nx; ++i) gx[i] = tx(x[i]);
-  for (int j = 0; j < ny; ++j) gy[j] = ty(y[j]);
+  std::vector<double> gx = x, gy = y;
   std::vector<const PLFLT*> rows(nx);
   for (int i = 0; i < nx; ++i) rows[i] = z[i].data();
-  ContourTrace t;
-  t.grid.xg = gx.data();
-  t.grid.yg = gy.data();
-  t.grid.nx = nx;
-  t.grid.ny = ny;
-  PLFLT clevel[1] = {level};
-  pls_->col0(colour);
-  pls_->width(2);
-  pls_->cont(rows.data(), nx, ny, 1, nx, 1, ny, clevel, 1, trace, &t);
-  pls_->width(1);
-  int first = 0;
-  for (const auto& r : table_) first = std::max(first, r.line + 1);
-  for (auto& l : t.lines) {
-    for (std::size_t k = 0; k < l.x.size(); ++k) {
-      if (x_.log) l.x[k] = std::pow(10.0, l.x[k]);
-      if (y_.log) l.y[k] = std::pow(10.0, l.y[k]);
-      record(series, "contour", l.x[k], l.y[k], 0, first);
-      table_.back().z_quantity = "alpha", table_.back().z = level;
-    }
-    ++first;
+  PLcGrid grid;
+  grid.xg = gx.data();
+  grid.yg = gy.data();
+  grid.nx = nx;
+  grid.ny = ny;
+  const double x0 = gx.front(), x1 = gx.back(), y0 = gy.front(), y1 = gy.back();
+  return join(contour_segments(rows, nx, ny, grid, level, x0, x1, y0, y1), 2e-5 * (x1 - x0), 2e-5 * (y1 - y0));
+}
+
+void Canvas::contour(const std::string& series, const std::vector<Polyline>& lines, double level, int colour) {
+  for (const auto& l : lines) {
+    line(series, l.x, l.y, colour, 1, 2);
+    for (auto it = table_.rbegin(); it != table_.rend() && it->series == series && it->kind == "line"; ++it)
+      it->kind = "contour", it->z_quantity = "alpha", it->z = level;
   }
-  return t.lines;
 }
 
 void Canvas::write_table(const std::string& caption) const {

@@ -67,6 +67,16 @@ struct TableRow {
   int line = -1;  // the polyline a line or contour vertex belongs to
 };
 
+struct Polyline {
+  std::vector<double> x, y;
+};
+// PLplot's contour (plcont) at `level` of z[i][j] = z(x_i, y_j) on a rectangular grid, x and y
+// increasing (linear axes): the lines PLplot draws, joined end to end, in data coordinates.
+// Call it before a Canvas opens: it runs PLplot on a stream of its own (two streams at once
+// crash PLplot 5.15's plend).
+std::vector<Polyline> contour_lines(const std::vector<double>& x, const std::vector<double>& y,
+                                    const std::vector<std::vector<double>>& z, double level);
+
 class Canvas {
  public:
   // Opens the file; `panels_x` x `panels_y` sub-pages, filled in order by panel().
@@ -87,13 +97,8 @@ class Canvas {
   // row holds the cell's centre (x, y) and its value and error.
   void grey_cell(const std::string& series, double x0, double x1, double y0, double y1, double x, double y, double value,
                  double error, double max);
-  // PLplot's contour (plcont) at `level` of z[i][j] = z(x_i, y_j) on a rectangular grid, x and
-  // y increasing. Returns the lines drawn, in data coordinates, as PLplot traced them.
-  struct Polyline {
-    std::vector<double> x, y;
-  };
-  std::vector<Polyline> contour(const std::string& series, const std::vector<double>& x, const std::vector<double>& y,
-                                const std::vector<std::vector<double>>& z, double level, int colour);
+  // Draws contour_lines() at `level` (the table's kind "contour", z = level).
+  void contour(const std::string& series, const std::vector<Polyline>& lines, double level, int colour);
   // Redraws the current panel's box (after fills that covered it).
   void redraw_box();
   // Writes the table beside the figure (table_path); throws std::runtime_error on failure.
@@ -112,7 +117,8 @@ class Canvas {
   double tx(double x) const;
   double ty(double y) const;
   double legend_width_mm(const std::vector<LegendEntry>& legend, const GreyScale* grey) const;
-  void draw_legend(const std::vector<LegendEntry>& legend, double viewport_width_mm);
+  // left, top: where the plot box ends, in normalised sub-page units from the left and the top.
+  void draw_legend(const std::vector<LegendEntry>& legend, double viewport_width_mm, double left, double top);
   void draw_grey_scale(const GreyScale& grey);
   void record(const std::string& series, const char* kind, double x, double y, double y_err, int line = -1);
   std::unique_ptr<plstream> pls_;

@@ -104,12 +104,13 @@ void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize 
   const bool contour = grid.mu.size() >= 2 && grid.phi.size() >= 2;
   if (contour) legend.push_back({fmt::format("{} = {:g}", labels::alpha, th), 1, -1, 1});
   const GreyScale grey{labels::alpha, alpha_max > 0 ? alpha_max : 1.0};
+  const auto lines = contour ? contour_lines(grid.mu, grid.phi, grid.alpha, th) : std::vector<Polyline>{};
   Canvas cv(path, size);
   cv.panel(x, y, "", legend, cells.empty() ? nullptr : &grey);
   for (const auto& c : cells)
     cv.grey_cell("alpha", c.x0, c.x1, c.y0, c.y1, c.h->mu, c.h->phi, c.h->alpha.value, c.h->alpha.error, grey.max);
   if (!cells.empty()) cv.redraw_box();
-  if (contour) cv.contour("alpha_th", grid.mu, grid.phi, grid.alpha, th, 1);
+  cv.contour("alpha_th", lines, th, 1);
   for (const auto& s : series) {
     std::vector<double> px, py, pe;
     for (const auto& row : r.per_mu)

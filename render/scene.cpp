@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "font5x7.hpp"
+#include "font.hpp"
 #include "periodic_images.hpp"
 
 namespace granular::render {
@@ -18,10 +18,13 @@ constexpr int kCaptionLines = 3, kLegendLines = 3;
 
 // Text is laid out from the top of the image (rows grow downwards) and converted to
 // OpenGL's bottom-left origin here.
+// The text sits on the white margin: each pixel is the ink blended into white by coverage.
 void add_text(Scene& s, const std::string& text, int left, int top, int scale, Rgba colour) {
-  for (const auto& px : text_pixels(text))
-    s.rects.push_back({float(left + px.column * scale), float(s.height - top - (px.row + 1) * scale),
-                       float(scale), float(scale), colour});
+  for (const auto& px : text_pixels(text, scale)) {
+    Rgba c = colour;
+    for (int k = 0; k < 3; ++k) c[k] = kBackground[k] + (colour[k] - kBackground[k]) * px.coverage;
+    s.rects.push_back({float(left + px.column), float(s.height - top - px.row - 1), 1.0f, 1.0f, c});
+  }
 }
 
 void add_frame(Scene& s, const PixelRect& b, int t) {

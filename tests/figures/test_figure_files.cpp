@@ -4,6 +4,7 @@
 //   the FitReport the figure was drawn from);
 // - the alpha = alpha_th contour of a planted hysteresis grid, whose mu columns measured
 //   different phi, follows the planted boundary and ends on the grid's edge or closes.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>

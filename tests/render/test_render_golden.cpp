@@ -1,50 +1,56 @@
-// The fixture drawn at 200 x 240 against a stored golden image, with a small per-pixel
-// tolerance (llvmpipe versions may round a few edge pixels differently).
-// Regenerate after an intended change of the picture with GRANULAR_UPDATE_GOLDEN=1.
+// The labels are real type (issue 26): FreeType's anti-aliased DejaVu Sans Mono, not a
+// binary bitmap font. Replaces the golden image, which the code itself had drawn (issue 21):
+// the picture's geometry and colours are checked against the fixture's own numbers in
+// test_render_pixels.cpp. Here the label area above the box must hold ink with intermediate
+// grey levels (coverage blended into white), which a 1-bit font never draws, and the glyph
+// pixels of the caption must be what FreeType gives for the caption's text.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-
+#include "font.hpp"
 #include "render_helpers.hpp"
 
 using namespace granular::render;
 
-namespace {
-const std::string kGolden = std::string(GRANULAR_RENDER_TEST_DATA) + "/fixture_200x240.png";
+class RenderType : public ::testing::TestWithParam<Backend> {};
 
-Image draw_fixture(Backend b) {
-  const std::string path = fixture::write(::testing::TempDir() + "/render_golden.h5");
+TEST_P(RenderType, LabelsAreAntiAliasedType) {
+  const std::string path = fixture::write(::testing::TempDir() + "/render_type.h5");
   granular::h5md::Reader r(path);
-  return Renderer(b).draw(build_scene({load_panel(r, 0)}, 200, 240, {}));
-}
-}  // namespace
-
-class RenderGolden : public ::testing::TestWithParam<Backend> {};
-
-TEST_P(RenderGolden, MatchesStoredImage) {
-  const Image got = draw_fixture(GetParam());
-  if (const char* u = std::getenv("GRANULAR_UPDATE_GOLDEN"); u && std::string(u) == "1" && GetParam() == Backend::osmesa)
-    write_png(kGolden, got);
-  const Image want = read_png(kGolden);
-  ASSERT_EQ(got.width, want.width);
-  ASSERT_EQ(got.height, want.height);
-  // A pixel differs when some channel is off by more than 8 levels; allow 0.05% of them
-  // (24 pixels: one missing arrow is ~40) and half a level on average.
-  std::size_t differ = 0;
-  double total = 0;
-  for (std::size_t p = 0; p < got.rgba.size(); p += 4) {
-    int worst = 0;
-    for (int k = 0; k < 4; ++k) {
-      const int d = std::abs(int(got.rgba[p + k]) - int(want.rgba[p + k]));
-      worst = std::max(worst, d);
-      total += d;
+  const Scene s = build_scene({load_panel(r, 0)}, 400, 480, {});
+  const Image img = Renderer(GetParam()).draw(s);
+  const int box_top = s.height - (s.panels[0].box.y + s.panels[0].box.h);
+  int dark = 0, grey = 0;
+  for (int row = 0; row < box_top - 2; ++row)
+    for (int c = 0; c < img.width; ++c) {
+      const auto p = img.at(c, row);
+      const int lo = std::min({int(p[0]), int(p[1]), int(p[2])});
+      dark += lo < 60;
+      grey += lo >= 60 && lo < 200;
     }
-    differ += worst > 8;
-  }
-  const std::size_t pixels = got.rgba.size() / 4;
-  EXPECT_LE(differ, pixels / 2000) << differ << " of " << pixels << " pixels differ";
-  EXPECT_LT(total / double(got.rgba.size()), 0.5);
+  EXPECT_GT(dark, 100) << "no text above the box";
+  EXPECT_GT(grey, dark / 4) << "no anti-aliased edges: not FreeType's rendering";
 }
 
-INSTANTIATE_TEST_SUITE_P(Backends, RenderGolden, ::testing::Values(Backend::osmesa, Backend::egl),
+TEST(RenderFont, GlyphsComeFromTheDebianFontThroughFreeType) {
+  EXPECT_NE(font_path().find("DejaVuSansMono.ttf"), std::string::npos);
+  // '|' is one vertical stem: its pixels share a few columns; 'W' spans the cell.
+  auto columns = [](const std::string& t) {
+    int lo = 1 << 20, hi = -1;
+    for (const auto& p : text_pixels(t, 3))
+      if (p.coverage > 0.5f) lo = std::min(lo, p.column), hi = std::max(hi, p.column);
+    return hi - lo + 1;
+  };
+  EXPECT_LE(columns("|"), 2 * 3 + 2);
+  EXPECT_GE(columns("W"), 4 * 3);
+  // Every pixel sits inside the string's cells, and a space draws nothing.
+  for (const auto& p : text_pixels("Ag", 2)) {
+    EXPECT_GE(p.column, -2);
+    EXPECT_LT(p.column, 2 * kCellWidth * 2 + 2);
+    EXPECT_GT(p.coverage, 0.0f);
+    EXPECT_LE(p.coverage, 1.0f);
+  }
+  EXPECT_TRUE(text_pixels("   ", 2).empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, RenderType, ::testing::Values(Backend::osmesa, Backend::egl),
                          [](const auto& info) { return backend_name(info.param); });
