@@ -71,7 +71,8 @@ Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panel
   pls_->spage(0, 0, size.width, size.height, 0, 0);
   pls_->scmap0n(kSlots);
   for (int i = 0; i < 16; ++i) pls_->scol0(i, kPalette[i][0], kPalette[i][1], kPalette[i][2]);
-  pls_->ssub(panels_x, panels_y);
+  // One PLplot sub-page; the panels and the key are laid out in it here (panel(), key()).
+  cols_ = std::max(1, panels_x), rows_ = std::max(1, panels_y);
   pls_->init();
   // Text about 3.2 % of the figure's width (7 pt when the figure is a journal column of
   // 8.5 cm), less when the page is flat, so that it reads at the size the figure is shown.
@@ -84,6 +85,10 @@ Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panel
   // PLplot's character size is the height of a capital; the font's em is about 1.4 of it.
   pls_->schr(char_mm_ / 1.4, 1.0);
   pls_->ssym(char_mm_ / 1.4, 1.0);
+  pls_->adv(0);
+  PLFLT x0, x1, y0, y1;
+  pls_->gspa(x0, x1, y0, y1);
+  page_w_ = x1 - x0, page_h_ = y1 - y0;
 }
 
 Canvas::~Canvas() = default;  // plstream's destructor ends the page and closes the file
@@ -107,38 +112,49 @@ const char* Canvas::glyph(int symbol) {
 double Canvas::tx(double x) const { return x_.log ? std::log10(x) : x; }
 double Canvas::ty(double y) const { return y_.log ? std::log10(y) : y; }
 
-double Canvas::legend_width_mm(const std::vector<LegendEntry>& legend, const GreyScale* grey) const {
+double Canvas::key_width_mm(const std::vector<LegendEntry>& legend, const ColourScale* scale,
+                            const GreyScale* grey) const {
   std::size_t chars = 0;
   for (const auto& e : legend) chars = std::max(chars, glyph_count(e.text));
-  double w = legend.empty() ? 0 : (chars * 0.6 + 5.0) * char_mm_ * 0.85;
-  if (grey) w = std::max(w, (glyph_count(grey->label) * 0.62 + 2) * char_mm_ * 0.85);
+  double w = legend.empty() ? 0 : (chars * 0.6 + 4.0) * char_mm_ * 0.85;
+  if (scale) {
+    std::size_t n = glyph_count(scale->label);
+    for (const auto& t : scale->texts) n = std::max(n, glyph_count(t) + 3);
+    w = std::max(w, (n * 0.6 + 1.0) * char_mm_ * 0.85);
+  }
+  if (grey) w = std::max(w, 6.0 * char_mm_ * 0.85);
   return w;
 }
 
-void Canvas::panel(const Axis& x, const Axis& y, const std::string& title, const std::vector<LegendEntry>& legend,
-                   const GreyScale* grey) {
+void Canvas::key(const std::vector<LegendEntry>& legend, const ColourScale* scale, const GreyScale* grey) {
+  key_w_ = legend.empty() && !scale && !grey ? 0 : key_width_mm(legend, scale, grey) + 0.8 * char_mm_;
+  if (key_w_ == 0) return;
+  const double left = page_w_ - key_w_;
+  double top = 1.5 * char_mm_;
+  if (!legend.empty()) top += draw_legend(legend, left, top) + 0.8 * char_mm_;
+  if (scale) top += draw_colour_scale(*scale, left + 0.4 * char_mm_, top) + 0.8 * char_mm_;
+  if (grey) draw_grey_scale(*grey, left + 0.4 * char_mm_, top);
+}
+
+void Canvas::panel(const Axis& x, const Axis& y, const std::string& title) {
   x_ = x;
   y_ = y;
   panel_ = title;
   pls_->col0(1);
   pls_->width(1);
   pls_->lsty(1);
-  pls_->adv(0);
-  PLFLT x0, x1, y0, y1;  // the sub-page, mm
-  pls_->gspa(x0, x1, y0, y1);
-  const double w = x1 - x0, h = y1 - y0, c = char_mm_;
-  const double right = legend.empty() && !grey ? 1.5 * c : legend_width_mm(legend, grey) + 1.5 * c;
-  const double left = 5.2 * c, bottom = 4.0 * c, top = title.empty() ? 1.2 * c : 2.2 * c;
-  const double vx0 = std::min(left, 0.3 * w), vx1 = std::max(w - right, 0.45 * w);
-  const double vy0 = std::min(bottom, 0.3 * h), vy1 = h - std::min(top, 0.2 * h);
-  pls_->svpa(vx0, vx1, vy0, vy1);
+  const int col = next_panel_ % cols_, row = (next_panel_ / cols_) % rows_;
+  ++next_panel_;
+  const double cw = (page_w_ - key_w_) / cols_, ch = page_h_ / rows_, c = char_mm_;
+  const double cx = col * cw, cy = page_h_ - (row + 1) * ch;  // the cell's bottom-left corner, mm
+  const double left = std::min(6.0 * c, 0.3 * cw), right = std::min(1.2 * c, 0.1 * cw);
+  const double bottom = std::min(4.0 * c, 0.3 * ch), top = std::min(title.empty() ? 1.5 * c : 2.4 * c, 0.2 * ch);
+  pls_->svpa(cx + left, cx + cw - right, cy + bottom, cy + ch - top);
   pls_->wind(tx(x.min), tx(x.max), ty(y.min), ty(y.max));
   redraw_box();
-  pls_->mtex("b", x.log ? 3.2 : 2.8, 0.5, 0.5, x.label.c_str());
-  pls_->mtex("l", 3.9, 0.5, 0.5, y.label.c_str());
-  if (!title.empty()) pls_->mtex("t", 0.7, 0.5, 0.5, title.c_str());
-  if (!legend.empty()) draw_legend(legend, vx1 - vx0, vx1 / w, 1 - vy1 / h);
-  if (grey) draw_grey_scale(*grey);
+  pls_->mtex("b", 3.2, 0.5, 0.5, x.label.c_str());
+  pls_->mtex("l", 4.6, 0.5, 0.5, y.label.c_str());
+  if (!title.empty()) pls_->mtex("t", 0.8, 0.5, 0.5, title.c_str());
 }
 
 void Canvas::redraw_box() {
@@ -224,7 +240,7 @@ void Canvas::line(const std::string& series, const std::vector<double>& x, const
   pls_->width(1);
 }
 
-void Canvas::draw_legend(const std::vector<LegendEntry>& entries, double viewport_width_mm, double left, double top) {
+double Canvas::draw_legend(const std::vector<LegendEntry>& entries, double left_mm, double top_mm) {
   const int n = int(entries.size());
   std::vector<PLINT> opt(n), text_colours(n, 1), line_colours(n), line_styles(n), symbol_colours(n), symbol_numbers(n, 1);
   std::vector<PLINT> box_colours(n, 0), box_patterns(n, 0);
@@ -240,32 +256,71 @@ void Canvas::draw_legend(const std::vector<LegendEntry>& entries, double viewpor
     symbols[i] = e.symbol >= 0 ? glyph(e.symbol) : "";
     texts[i] = e.text.c_str();
   }
+  pls_->vpor(0, 1, 0, 1);
   PLFLT w = 0, h = 0;
-  // The key's sample is 2 characters wide (PLplot takes it in sub-page units here).
-  PLFLT x0, x1, y0, y1;
-  pls_->gspa(x0, x1, y0, y1);
-  const double plot_width = 2.0 * char_mm_ / std::max(x1 - x0, 1.0) + 0 * viewport_width_mm;
-  // Placed in the sub-page, its top-left corner just right of the plot box's top-right one.
+  // In the page's normalised units; the key's sample is 2 characters wide.
   const PLINT pos = PL_POSITION_INSIDE | PL_POSITION_SUBPAGE | PL_POSITION_LEFT | PL_POSITION_TOP;
-  pls_->legend(&w, &h, 0, pos, left + 0.01, top, plot_width, 0, 1, 1, 0, 0, n, opt.data(), 0.8, 0.85, 1.9, 0.0,
-               text_colours.data(), texts.data(), box_colours.data(), box_patterns.data(), box_scales.data(),
-               box_widths.data(), line_colours.data(), line_styles.data(), line_widths.data(), symbol_colours.data(),
-               symbol_scales.data(), symbol_numbers.data(), symbols.data());
+  pls_->legend(&w, &h, 0, pos, left_mm / page_w_, top_mm / page_h_, 2.0 * char_mm_ / page_w_, 0, 1, 1, 0, 0, n,
+               opt.data(), 0.8, 0.85, 1.9, 0.0, text_colours.data(), texts.data(), box_colours.data(),
+               box_patterns.data(), box_scales.data(), box_widths.data(), line_colours.data(), line_styles.data(),
+               line_widths.data(), symbol_colours.data(), symbol_scales.data(), symbol_numbers.data(), symbols.data());
+  return h * page_h_;
 }
 
-void Canvas::draw_grey_scale(const GreyScale& grey) {
-  // cmap1 from white to black: the grey of grey_cell.
-  PLFLT pos[2] = {0, 1}, r[2] = {1, 0}, g[2] = {1, 0}, b[2] = {1, 0};
-  pls_->scmap1l(true, 2, pos, r, g, b, nullptr);
-  const char* labels[1] = {grey.label.c_str()};
-  const char* axis_opts[1] = {"bcvnst"};
-  PLFLT ticks[1] = {0}, values_store[2] = {0, grey.max};
-  PLINT sub_ticks[1] = {0}, n_values[1] = {2}, label_opts[1] = {PL_COLORBAR_LABEL_TOP};
-  const PLFLT* values[1] = {values_store};
-  PLFLT w = 0, h = 0;
-  pls_->colorbar(&w, &h, PL_COLORBAR_GRADIENT | PL_COLORBAR_BOUNDING_BOX,
-                 PL_POSITION_OUTSIDE | PL_POSITION_VIEWPORT | PL_POSITION_RIGHT | PL_POSITION_BOTTOM, 0.03, 0.0, 0.04,
-                 0.38, 0, 1, 1, 0, 0, 0, 0, 1, label_opts, labels, 1, axis_opts, ticks, sub_ticks, n_values, values);
+namespace {
+void box_mm(plstream& pls, double x0, double x1, double y0, double y1) {
+  PLFLT xs[4] = {x0, x1, x1, x0}, ys[4] = {y0, y0, y1, y1};
+  pls.fill(4, xs, ys);
+}
+}  // namespace
+
+double Canvas::draw_colour_scale(const ColourScale& scale, double left_mm, double top_mm) {
+  // Drawn in page millimetres: a viewport over the whole page with a window in mm.
+  pls_->vpor(0, 1, 0, 1);
+  pls_->wind(0, page_w_, 0, page_h_);
+  const double c = char_mm_, step = std::min(1.05 * c, 0.5 * page_h_ / std::max<std::size_t>(1, scale.texts.size()));
+  const double bar_w = 1.6 * c, y_top = page_h_ - top_mm - 1.3 * c;
+  pls_->col0(1);
+  pls_->ptex(left_mm, page_h_ - top_mm - 0.8 * c, 1, 0, 0, scale.label.c_str());
+  const std::size_t n = scale.texts.size();
+  const int every = n > 12 ? 2 : 1;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double y1 = y_top - double(n - 1 - k) * step;  // lowest value at the bottom
+    pls_->col0(scale.colours[k]);
+    box_mm(*pls_, left_mm, left_mm + bar_w, y1 - step, y1);
+    if (k % every == 0 || k + 1 == n) {
+      pls_->col0(1);
+      pls_->ptex(left_mm + bar_w + 0.5 * c, y1 - 0.5 * step, 1, 0, 0, scale.texts[k].c_str());
+    }
+  }
+  return 1.3 * c + n * step;
+}
+
+void Canvas::draw_grey_scale(const GreyScale& grey, double left_mm, double top_mm) {
+  pls_->vpor(0, 1, 0, 1);
+  pls_->wind(0, page_w_, 0, page_h_);
+  const double c = char_mm_, bar_w = 1.6 * c, height = std::min(10.0 * c, 0.4 * page_h_);
+  const double y_top = page_h_ - top_mm - 1.3 * c;
+  pls_->col0(1);
+  pls_->ptex(left_mm, page_h_ - top_mm - 0.8 * c, 1, 0, 0, grey.label.c_str());
+  constexpr int kSteps = 64;
+  for (int i = 0; i < kSteps; ++i) {
+    const double g = (i + 0.5) / kSteps;
+    const int level = int(std::lround(255 * (1 - g)));
+    pls_->scol0(15, level, level, level);
+    pls_->col0(15);
+    box_mm(*pls_, left_mm, left_mm + bar_w, y_top - height + i * height / kSteps, y_top - height + (i + 1) * height / kSteps);
+  }
+  pls_->col0(1);
+  PLFLT fx[5] = {left_mm, left_mm + bar_w, left_mm + bar_w, left_mm, left_mm};
+  PLFLT fy[5] = {y_top - height, y_top - height, y_top, y_top, y_top - height};
+  pls_->line(5, fx, fy);
+  for (double t : {0.0, 0.5, 1.0}) {
+    const double y = y_top - height + t * height;
+    PLFLT tx2[2] = {left_mm + bar_w, left_mm + bar_w + 0.4 * c}, ty2[2] = {y, y};
+    pls_->line(2, tx2, ty2);
+    pls_->ptex(left_mm + bar_w + 0.6 * c, y, 1, 0, 0, fmt::format("{:.2g}", t * grey.max).c_str());
+  }
 }
 
 void Canvas::grey_cell(const std::string& series, double x0, double x1, double y0, double y1, double x, double y,

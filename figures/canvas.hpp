@@ -49,10 +49,16 @@ struct LegendEntry {
   bool box = false;    // a filled colour box (a colour scale's step) instead of a marker
 };
 
-// A grey scale bar right of the plot (the phase diagram's alpha map): white at 0, black at max.
+// A grey scale bar in the key (the phase diagram's alpha map): white at 0, black at max.
 struct GreyScale {
   std::string label;
   double max = 1;
+};
+// An ordered parameter's colours in the key: one box per value, lowest at the bottom.
+struct ColourScale {
+  std::string label;
+  std::vector<std::string> texts;
+  std::vector<int> colours;
 };
 
 // One row of the figure's table; kind is point, line, cell or contour.
@@ -85,10 +91,11 @@ class Canvas {
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
 
-  // Starts the next sub-page: the plot box leaves room on its right for the legend (and the
-  // grey scale), which are drawn there at once, outside the data.
-  void panel(const Axis& x, const Axis& y, const std::string& title, const std::vector<LegendEntry>& legend,
-             const GreyScale* grey = nullptr);
+  // The figure's key, in a strip on the page's right, outside every panel: the legend, then
+  // a colour scale and/or a grey scale. Call it once, before the first panel.
+  void key(const std::vector<LegendEntry>& legend, const ColourScale* scale = nullptr, const GreyScale* grey = nullptr);
+  // Starts the next panel (left to right, top to bottom) with these axes, labels and title.
+  void panel(const Axis& x, const Axis& y, const std::string& title = "");
   void points(const std::string& series, const std::vector<double>& x, const std::vector<double>& y,
               const std::vector<double>& y_err, int colour, int symbol);
   void line(const std::string& series, const std::vector<double>& x, const std::vector<double>& y, int colour,
@@ -116,16 +123,18 @@ class Canvas {
  private:
   double tx(double x) const;
   double ty(double y) const;
-  double legend_width_mm(const std::vector<LegendEntry>& legend, const GreyScale* grey) const;
-  // left, top: where the plot box ends, in normalised sub-page units from the left and the top.
-  void draw_legend(const std::vector<LegendEntry>& legend, double viewport_width_mm, double left, double top);
-  void draw_grey_scale(const GreyScale& grey);
+  double key_width_mm(const std::vector<LegendEntry>& legend, const ColourScale* scale, const GreyScale* grey) const;
+  double draw_legend(const std::vector<LegendEntry>& legend, double left_mm, double top_mm);
+  double draw_colour_scale(const ColourScale& scale, double left_mm, double top_mm);
+  void draw_grey_scale(const GreyScale& grey, double left_mm, double top_mm);
   void record(const std::string& series, const char* kind, double x, double y, double y_err, int line = -1);
   std::unique_ptr<plstream> pls_;
   std::string path_;
   Axis x_, y_;
   std::string panel_;
   double char_mm_ = 3;
+  double page_w_ = 0, page_h_ = 0, key_w_ = 0;  // mm
+  int cols_ = 1, rows_ = 1, next_panel_ = 0;
   int next_sequential_ = 16;
   std::vector<TableRow> table_;
 };

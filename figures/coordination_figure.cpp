@@ -28,7 +28,8 @@ void draw_coordination(const FitReport& r, const std::string& path, FigureSize s
                         colours[k], Canvas::symbol(k), 0});
   }
   legend.push_back({fmt::format("{:.3g} x^{:.2f}", f.d->value, f.zeta->value), 1, -1, 2});
-  cv.panel(x, log_axis(zs, "Z - Z_c(" + labels::mu + ")"), "", legend);
+  cv.key(legend);
+  cv.panel(x, log_axis(zs, "Z - Z_c(" + labels::mu + ")"));
   for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
     const auto& m = f.per_mu[k];
     if (!m.Z_c) continue;

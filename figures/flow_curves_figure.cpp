@@ -26,13 +26,12 @@ void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize si
   Canvas cv(path, size, cols, rows);
   std::vector<int> colours;
   for (std::size_t k = 0; k < phis.size(); ++k) colours.push_back(cv.sequential(k, phis.size()));
+  // One key for every panel: the branches, and the colour scale of every phi of the figure.
+  ColourScale scale{labels::phi, {}, colours};
+  for (double p : phis) scale.texts.push_back(fmt::format("{:.4g}", p));
+  cv.key({{"solid branch", 1, 0, 1}, {"liquid branch", 1, 4, 2}}, &scale);
   for (double m : mus) {
-    // The colour scale: every phi of the figure, so that the panels share one key.
-    std::vector<LegendEntry> legend;
-    for (std::size_t k = 0; k < phis.size(); ++k) legend.push_back({labels::phi_is(phis[k]), colours[k], -1, 0, true});
-    legend.push_back({"solid branch", 1, 0, 1});
-    legend.push_back({"liquid branch", 1, 4, 2});
-    cv.panel(x, y, labels::mu_is(m), legend);
+    cv.panel(x, y, labels::mu_is(m));
     for (const auto& c : r.flow_curves) {
       if (c.mu != m) continue;
       const int colour = colours[labels::index_of(phis, c.phi)];

@@ -12,17 +12,15 @@ void draw_friction(const FitReport& r, const std::string& path, FigureSize size)
   for (const auto& f : r.friction) mus.push_back(f.mu), phis.push_back(f.phi), ratios.push_back(f.ratio.value);
   mus = labels::distinct(mus);
   Canvas cv(path, size);
-  std::vector<LegendEntry> legend;
   std::vector<int> colours;
+  ColourScale scale{labels::mu, {}, {}};
   for (std::size_t k = 0; k < mus.size(); ++k) {
     colours.push_back(cv.sequential(k, mus.size()));
-    legend.push_back({labels::mu_is(mus[k]), colours[k], -1, 0, true});
+    scale.texts.push_back(fmt::format("{:g}", mus[k]));
   }
-  legend.push_back({"solid branch", 1, 0, 0});
-  legend.push_back({"liquid branch", 1, 4, 0});
-  legend.push_back({"solid-branch level", 1, -1, 2});
-  cv.panel(linear_axis(phis, "area fraction " + labels::phi), linear_axis(ratios, "S / P", units::none, 0.1), "",
-           legend);
+  scale.colours = colours;
+  cv.key({{"solid branch", 1, 0, 0}, {"liquid branch", 1, 4, 0}, {"solid-branch level", 1, -1, 2}}, &scale);
+  cv.panel(linear_axis(phis, "area fraction " + labels::phi), linear_axis(ratios, "S / P", units::none, 0.1));
   for (std::size_t k = 0; k < mus.size(); ++k) {
     for (bool liquid : {false, true}) {
       std::vector<double> px, py, pe;

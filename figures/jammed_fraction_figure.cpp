@@ -23,7 +23,8 @@ void draw_jammed_fraction(const FitReport& r, const std::string& path, FigureSiz
     if (j.phi_C) text += fmt::format(", {}_C = {:.4f}", labels::phi, j.phi_C->value);
     legend.push_back({text, colours[m], Canvas::symbol(m), j.phi_C ? 1 : 0});
   }
-  cv.panel(x, {-0.05, 1.05, false, "jammed fraction f"}, "", legend);
+  cv.key(legend);
+  cv.panel(x, {-0.05, 1.05, false, "jammed fraction f"});
   for (std::size_t m = 0; m < r.jammed.size(); ++m) {
     const auto& j = r.jammed[m];
     const int colour = colours[m];

@@ -32,16 +32,18 @@ void draw_liquid_collapse(const FitReport& r, const std::string& path, FigureSiz
   Canvas cv(path, size, 2, 1);
   std::vector<int> colours;
   for (std::size_t k = 0; k < f.per_mu.size(); ++k) colours.push_back(cv.sequential(k, f.per_mu.size()));
+  std::vector<LegendEntry> legend;
+  for (std::size_t k = 0; k < f.per_mu.size(); ++k)
+    legend.push_back({labels::mu_is(f.per_mu[k].mu), colours[k], Canvas::symbol(k), 0});
+  legend.push_back({fmt::format("S: {:.3g} y^-{:.2f}", f.C_S.value, f.lambda.value), 1, -1, 2});
+  legend.push_back({fmt::format("P: {:.3g} y^-{:.2f}", f.C_P.value, f.lambda.value), 1, -1, 2});
+  cv.key(legend);
   for (int which = 0; which < 2; ++which) {
     const bool S = which == 0;
     const double C = S ? f.C_S.value : f.C_P.value;
-    std::vector<LegendEntry> legend;
-    for (std::size_t k = 0; k < f.per_mu.size(); ++k)
-      legend.push_back({labels::mu_is(f.per_mu[k].mu), colours[k], Canvas::symbol(k), 0});
-    legend.push_back({fmt::format("{:.3g} x^-{:.2f}", C, f.lambda.value), 1, -1, 2});
     // S / (B rate^2) is in units of k_n / sigma_0 over rate^2 units: m / sigma_0 (docs/MODEL.md section 1).
     cv.panel(x, log_axis(S ? ss : ps, S ? "S / (B_S " + labels::rate + "²)" : "P / (B_P " + labels::rate + "²)", "m/sigma_0"),
-             S ? "liquid branch: S" : "liquid branch: P", legend);
+             S ? "liquid branch: S" : "liquid branch: P");
     for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
       const auto& m = f.per_mu[k];
       std::vector<double> px, py, pe;

@@ -24,10 +24,11 @@ void draw_low_shear(const FitReport& r, const std::string& path, FigureSize size
   const Method methods[] = {{"SL (smallest rate)", "SL", &analysis::LowShearLimit::SL, 2, 0},
                             {"QS", "QS", &analysis::LowShearLimit::QS, 3, 5},
                             {"SC", "SC", &analysis::LowShearLimit::SC, 4, 6}};
+  std::vector<LegendEntry> legend;
+  for (const auto& method : methods) legend.push_back({method.name, method.colour, method.symbol, 0});
+  cv.key(legend);
   for (double m : mus) {
-    std::vector<LegendEntry> legend;
-    for (const auto& method : methods) legend.push_back({method.name, method.colour, method.symbol, 0});
-    cv.panel(x, y, labels::mu_is(m), legend);
+    cv.panel(x, y, labels::mu_is(m));
     for (const auto& method : methods) {
       std::vector<double> px, py, pe;
       for (const auto& l : r.low_shear)

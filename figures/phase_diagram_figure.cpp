@@ -60,7 +60,17 @@ void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize 
   std::vector<double> hmu;
   for (const auto& h : r.hysteresis) hmu.push_back(h.mu);
   hmu = labels::distinct(hmu);
-  const auto em = edges(hmu.empty() ? std::vector<double>{0.0} : hmu, 0.05);
+  // A cell is at most 6 % of the mu range wide on either side, so that sparse mu stay cells.
+  auto em = edges(hmu.empty() ? std::vector<double>{0.0} : hmu, 0.05);
+  std::vector<double> m_lo(hmu.size()), m_hi(hmu.size());
+  {
+    std::vector<double> all = hmu;
+    for (const auto& row : r.per_mu) all.push_back(row.mu);
+    const auto [lo, hi] = std::minmax_element(all.begin(), all.end());
+    const double cap = hmu.empty() ? 0.05 : std::max(0.06 * (*hi - *lo), 1e-3);
+    for (std::size_t i = 0; i < hmu.size(); ++i)
+      m_lo[i] = std::max(em[i], hmu[i] - cap), m_hi[i] = std::min(em[i + 1], hmu[i] + cap);
+  }
   struct Cell {
     double x0, x1, y0, y1;
     const analysis::HysteresisArea* h;
@@ -76,9 +86,9 @@ void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize 
     for (auto* h : col) cp.push_back(h->phi);
     const auto ep = edges(cp, 0.002);
     for (std::size_t j = 0; j < col.size(); ++j) {
-      cells.push_back({em[i], em[i + 1], ep[j], ep[j + 1], col[j]});
+      cells.push_back({m_lo[i], m_hi[i], ep[j], ep[j + 1], col[j]});
       alpha_max = std::max(alpha_max, col[j]->alpha.value);
-      mus.push_back(em[i]), mus.push_back(em[i + 1]), phis.push_back(ep[j]), phis.push_back(ep[j + 1]);
+      mus.push_back(m_lo[i]), mus.push_back(m_hi[i]), phis.push_back(ep[j]), phis.push_back(ep[j + 1]);
     }
   }
   const Axis x = linear_axis(mus, "friction coefficient " + labels::mu, units::none, 0.02);
@@ -106,7 +116,8 @@ void draw_phase_diagram(const FitReport& r, const std::string& path, FigureSize 
   const GreyScale grey{labels::alpha, alpha_max > 0 ? alpha_max : 1.0};
   const auto lines = contour ? contour_lines(grid.mu, grid.phi, grid.alpha, th) : std::vector<Polyline>{};
   Canvas cv(path, size);
-  cv.panel(x, y, "", legend, cells.empty() ? nullptr : &grey);
+  cv.key(legend, nullptr, cells.empty() ? nullptr : &grey);
+  cv.panel(x, y);
   for (const auto& c : cells)
     cv.grey_cell("alpha", c.x0, c.x1, c.y0, c.y1, c.h->mu, c.h->phi, c.h->alpha.value, c.h->alpha.error, grey.max);
   if (!cells.empty()) cv.redraw_box();

@@ -29,15 +29,17 @@ void draw_solid_collapse(const FitReport& r, const std::string& path, FigureSize
   Canvas cv(path, size, 2, 1);
   std::vector<int> colours;
   for (std::size_t k = 0; k < f.per_mu.size(); ++k) colours.push_back(cv.sequential(k, f.per_mu.size()));
+  std::vector<LegendEntry> legend;
+  for (std::size_t k = 0; k < f.per_mu.size(); ++k)
+    legend.push_back({labels::mu_is(f.per_mu[k].mu), colours[k], Canvas::symbol(k), 0});
+  legend.push_back({fmt::format("S/A: {:.3g} x^{:.2f}", f.c_S.value, f.beta.value), 1, -1, 2});
+  legend.push_back({fmt::format("P: {:.3g} x^{:.2f}", f.c_P.value, f.beta.value), 1, -1, 2});
+  cv.key(legend);
   for (int which = 0; which < 2; ++which) {
     const bool S = which == 0;
     const double c = S ? f.c_S.value : f.c_P.value;
-    std::vector<LegendEntry> legend;
-    for (std::size_t k = 0; k < f.per_mu.size(); ++k)
-      legend.push_back({labels::mu_is(f.per_mu[k].mu), colours[k], Canvas::symbol(k), 0});
-    legend.push_back({fmt::format("{:.3g} x^{:.2f}", c, f.beta.value), 1, -1, 2});
     cv.panel(x, log_axis(S ? ss : ps, S ? "S / A(" + labels::mu + ")" : "P", units::stress),
-             S ? "solid branch: S / A" : "solid branch: P", legend);
+             S ? "solid branch: S / A" : "solid branch: P");
     for (std::size_t k = 0; k < f.per_mu.size(); ++k) {
       const auto& m = f.per_mu[k];
       const double A = m.A ? m.A->value : 1.0;
