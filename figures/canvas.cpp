@@ -257,6 +257,7 @@ double Canvas::draw_legend(const std::vector<LegendEntry>& entries, double left_
     texts[i] = e.text.c_str();
   }
   pls_->vpor(0, 1, 0, 1);
+  pls_->wind(0, 1, 0, 1);  // pllegend restores the window it finds: it must be a valid one
   PLFLT w = 0, h = 0;
   // In the page's normalised units; the key's sample is 2 characters wide.
   const PLINT pos = PL_POSITION_INSIDE | PL_POSITION_SUBPAGE | PL_POSITION_LEFT | PL_POSITION_TOP;
@@ -440,8 +441,8 @@ void Canvas::write_table(const std::string& caption) const {
   if (!out) throw std::runtime_error("cannot write " + path);
   out << "# " << caption << "\n";
   out << "# The points, curves, map cells and contour lines drawn in "
-      << std::filesystem::path(path_).filename().string()
-      << "; units of docs/MODEL.md section 1 (1: dimensionless). Error bars are one standard error.\n";
+      << std::filesystem::path(path_).stem().string()
+      << " (.png, .pdf, .svg); units of docs/MODEL.md section 1 (1: dimensionless). Error bars are one standard error.\n";
   out << "panel,series,kind,line,x_quantity,x_unit,x,y_quantity,y_unit,y,y_error,z_quantity,z,z_error\n";
   auto quoted = [](const std::string& s) {
     std::string q = "\"";

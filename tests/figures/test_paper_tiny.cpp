@@ -44,15 +44,19 @@ TEST(PaperTiny, PlansRunsFitsAndDrawsThenResumes) {
   md << mf.rdbuf();
   EXPECT_EQ(md.str().rfind("# Fit report", 0), 0u);
 
-  // Every kind is either drawn (a PNG of the requested size, embedded in the report) or skipped with a reason.
-  EXPECT_EQ(r.figures.size() + r.skipped.size(), all_figure_kinds().size());
+  // Every kind is either drawn (a PNG of the requested size, embedded in the report, and a
+  // PDF and a CSV beside it) or skipped with a reason.
+  EXPECT_EQ(r.figures.size(), 2 * (all_figure_kinds().size() - r.skipped.size()));  // PNG + PDF
   for (const auto& [kind, why] : r.skipped) EXPECT_FALSE(why.empty()) << kind;
   for (const auto& f : r.figures) {
     SCOPED_TRACE(f);
+    if (fs::path(f).extension() != ".png") continue;
     const test::Image img = test::read_png(f);
     EXPECT_EQ(img.width, 400);
     EXPECT_EQ(img.height, 300);
     EXPECT_NE(md.str().find("](" + fs::path(f).filename().string() + ")"), std::string::npos);
+    EXPECT_TRUE(fs::exists(fs::path(f).replace_extension(".pdf")));
+    EXPECT_TRUE(fs::exists(fs::path(f).replace_extension(".csv")));
   }
   // Sweeps and QS runs exist, so these kinds must be there whatever the fits did.
   for (const char* stem : {"flow_curves", "jammed_fraction", "macroscopic_friction"})
