@@ -193,6 +193,59 @@ TEST_F(FigureFiles, TablesHoldTheNumbersOfFitJson) {
         }
       EXPECT_EQ(found, 1);
     }
+
+  // Solid collapse: x = phi - phi_S(mu), y = S / A(mu) (left panel) and P (right), computed
+  // here from fit.json's points and per-mu parameters, so swapped axes or a wrong scaling fail.
+  const auto solid = read_csv(dir + "/solid_collapse.csv");
+  const auto& sc = j["fits"]["solid_collapse"];
+  ASSERT_TRUE(sc.contains("points"));
+  std::size_t solid_points = 0;
+  for (const auto& p : sc["points"]) {
+    const nlohmann::json* m = nullptr;
+    for (const auto& e : sc["per_mu"])
+      if (e["mu"] == p["mu"]) m = &e;
+    ASSERT_NE(m, nullptr);
+    const double A = m->contains("A") ? double((*m)["A"]["value"]) : 1.0;
+    const double x = double(p["phi"]) - double((*m)["phi_S"]["value"]);
+    for (bool S : {true, false}) {
+      const double y = S ? double(p["S"]["value"]) / A : double(p["P"]["value"]);
+      const double e = S ? double(p["S"]["stderr"]) / A : double(p["P"]["stderr"]);
+      int found = 0;
+      for (const auto& r : solid)
+        if (r[kKind] == "point" && r[kPanel] == (S ? "solid branch: S / A" : "solid branch: P") &&
+            std::abs(std::stod(r[kX]) - x) < 1e-12 && std::abs(std::stod(r[kY]) / y - 1) < 1e-12) {
+          ++found;
+          EXPECT_NEAR(std::stod(r[kYerr]), e, 1e-12 * y);
+          EXPECT_EQ(r[kXq], "phi - phi_S(mu)");
+        }
+      EXPECT_EQ(found, 1) << "solid point mu " << p["mu"] << " phi " << p["phi"] << (S ? " S/A" : " P");
+      ++solid_points;
+    }
+  }
+  EXPECT_GT(solid_points, 8u);
+
+  // Low-shear limits: S of each method at each (mu, phi); macroscopic friction: S / P.
+  const auto low = read_csv(dir + "/low_shear_limits.csv");
+  for (const auto& l : j["low_shear_limits"])
+    for (const char* method : {"SL", "QS", "SC"}) {
+      if (!l.contains(method)) continue;
+      int found = 0;
+      for (const auto& r : low)
+        if (r[kSeries] == method && std::stod(r[kX]) == double(l["phi"]) &&
+            r[kPanel] == fmt::format("mu = {:g}", double(l["mu"])) && std::stod(r[kY]) == double(l[method]["S"]["value"]))
+          ++found;
+      EXPECT_EQ(found, 1) << method << " at mu " << l["mu"] << " phi " << l["phi"];
+    }
+  const auto friction = read_csv(dir + "/macroscopic_friction.csv");
+  for (const auto& f : j["macroscopic_friction"]) {
+    int found = 0;
+    const std::string series = fmt::format("mu={:g} {}", double(f["mu"]), std::string(f["branch"]) == "liquid" ? "liquid" : "solid");
+    for (const auto& r : friction)
+      if (r[kKind] == "point" && r[kSeries] == series && std::stod(r[kX]) == double(f["phi"]) &&
+          std::stod(r[kY]) == double(f["S_over_P"]["value"]))
+        ++found;
+    EXPECT_EQ(found, 1) << series << " phi " << f["phi"];
+  }
   fs::remove_all(dir);
 }
 
