@@ -62,7 +62,7 @@ std::vector<int> Canvas::sequential_rgb(std::size_t k, std::size_t n) {
   return rgb;
 }
 
-Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panels_y)
+Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panels_y, int panels)
     : pls_(std::make_unique<plstream>()), path_(path) {
   if (size.width < 16 || size.height < 16) throw std::invalid_argument("figure size must be at least 16 x 16");
   pls_->sdev(device_for(path).c_str());
@@ -73,6 +73,7 @@ Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panel
   for (int i = 0; i < 16; ++i) pls_->scol0(i, kPalette[i][0], kPalette[i][1], kPalette[i][2]);
   // One PLplot sub-page; the panels and the key are laid out in it here (panel(), key()).
   cols_ = std::max(1, panels_x), rows_ = std::max(1, panels_y);
+  panels_ = panels > 0 ? std::min(panels, cols_ * rows_) : cols_ * rows_;
   pls_->init();
   // Text about 3.2 % of the figure's width (7 pt when the figure is a journal column of
   // 8.5 cm), less when the page is flat, so that it reads at the size the figure is shown.
@@ -81,7 +82,7 @@ Canvas::Canvas(const std::string& path, FigureSize size, int panels_x, int panel
   pls_->gpage(xp, yp, xl, yl, xo, yo);
   const double dpmm = xp > 0 ? xp / 25.4 : 90 / 25.4;
   const double w_mm = xl / dpmm, h_mm = yl / dpmm;
-  char_mm_ = std::min(0.032 * w_mm, 0.045 * h_mm) / std::sqrt(std::max(panels_x, panels_y) * 0.8 + 0.2);
+  char_mm_ = std::min(0.042 * w_mm, 0.056 * h_mm) / std::pow(double(std::max(panels_x, panels_y)), 0.7);
   // PLplot's character size is the height of a capital; the font's em is about 1.4 of it.
   pls_->schr(char_mm_ / 1.4, 1.0);
   pls_->ssym(char_mm_ / 1.4, 1.0);
@@ -116,7 +117,7 @@ double Canvas::key_width_mm(const std::vector<LegendEntry>& legend, const Colour
                             const GreyScale* grey) const {
   std::size_t chars = 0;
   for (const auto& e : legend) chars = std::max(chars, glyph_count(e.text));
-  double w = legend.empty() ? 0 : (chars * 0.6 + 4.0) * char_mm_ * 0.85;
+  double w = legend.empty() ? 0 : (chars * 0.5 + 4.5) * char_mm_ * 0.85;
   if (scale) {
     std::size_t n = glyph_count(scale->label);
     for (const auto& t : scale->texts) n = std::max(n, glyph_count(t) + 3);
@@ -129,8 +130,12 @@ double Canvas::key_width_mm(const std::vector<LegendEntry>& legend, const Colour
 void Canvas::key(const std::vector<LegendEntry>& legend, const ColourScale* scale, const GreyScale* grey) {
   key_w_ = legend.empty() && !scale && !grey ? 0 : key_width_mm(legend, scale, grey) + 0.8 * char_mm_;
   if (key_w_ == 0) return;
-  const double left = page_w_ - key_w_;
-  double top = 1.5 * char_mm_;
+  double left = page_w_ - key_w_, top = 1.5 * char_mm_;
+  if (panels_ < cols_ * rows_) {  // an empty cell: the key goes there, the panels keep the page
+    left = (cols_ - 1) * page_w_ / cols_ + 2.0 * char_mm_;
+    top = (rows_ - 1) * page_h_ / rows_ + 1.5 * char_mm_;
+    key_w_ = 0;
+  }
   if (!legend.empty()) top += draw_legend(legend, left, top) + 0.8 * char_mm_;
   if (scale) top += draw_colour_scale(*scale, left + 0.4 * char_mm_, top) + 0.8 * char_mm_;
   if (grey) draw_grey_scale(*grey, left + 0.4 * char_mm_, top);
@@ -150,6 +155,7 @@ void Canvas::panel(const Axis& x, const Axis& y, const std::string& title) {
   const double left = std::min(6.0 * c, 0.3 * cw), right = std::min(1.2 * c, 0.1 * cw);
   const double bottom = std::min(4.0 * c, 0.3 * ch), top = std::min(title.empty() ? 1.5 * c : 2.4 * c, 0.2 * ch);
   pls_->svpa(cx + left, cx + cw - right, cy + bottom, cy + ch - top);
+  plot_w_mm_ = cw - right - left, plot_h_mm_ = ch - top - bottom;
   pls_->wind(tx(x.min), tx(x.max), ty(y.min), ty(y.max));
   redraw_box();
   pls_->mtex("b", 3.2, 0.5, 0.5, x.label.c_str());
@@ -162,13 +168,34 @@ void Canvas::redraw_box() {
   pls_->lsty(1);
   pls_->width(1);
   const std::string xo = x_.log ? "bcnstl" : "bcnst", yo = y_.log ? "bcnstvl" : "bcnstv";
-  pls_->box(xo.c_str(), 0, 0, yo.c_str(), 0, 0);
+  // A linear x axis gets a step (1, 2 or 5 x 10^k) at which its numbers do not overlap:
+  // PLplot's own choice does not look at their width.
+  double xtick = 0;
+  if (!x_.log && x_.max > x_.min && plot_w_mm_ > 0) {
+    const std::size_t chars = std::max(fmt::format("{:g}", x_.min).size(), fmt::format("{:g}", x_.max).size()) + 2;
+    const double fit = std::max(2.0, std::floor(plot_w_mm_ / (0.4 * char_mm_ * double(chars))));
+    const double raw = (x_.max - x_.min) / fit, mag = std::pow(10.0, std::floor(std::log10(raw)));
+    for (double m : {1.0, 2.0, 5.0, 10.0})
+      if (m * mag >= raw) {
+        xtick = m * mag;
+        break;
+      }
+  }
+  // A log y axis spanning more decades than its height holds numbers for: every 2nd, 3rd... decade.
+  double ytick = 0;
+  if (y_.log && plot_h_mm_ > 0) {
+    const double decades = std::log10(y_.max / y_.min), fit = std::max(2.0, std::floor(plot_h_mm_ / (1.0 * char_mm_)));
+    if (decades > fit) ytick = std::ceil(decades / fit);
+  }
+  pls_->box(xo.c_str(), xtick, 0, yo.c_str(), ytick, 0);
   // PLplot numbers a log axis at decades only; an axis spanning less than about two decades
   // also gets 2 x and 5 x the decade, so that it can be read.
   auto minor_labels = [&](const Axis& a, bool vertical) {
     if (!a.log) return;
     const double l0 = std::log10(a.min), l1 = std::log10(a.max);
     if (!(l1 > l0) || l1 - l0 > 2.0) return;
+    // Room for about five numbers per decade, else the decades alone.
+    if ((vertical ? plot_h_mm_ : plot_w_mm_) / (l1 - l0) < (vertical ? 4.0 : 9.0) * char_mm_) return;
     for (int d = static_cast<int>(std::floor(l0)); d <= static_cast<int>(std::ceil(l1)); ++d)
       for (double m : {2.0, 5.0}) {
         const double v = m * std::pow(10.0, d), pos = (std::log10(v) - l0) / (l1 - l0);
@@ -215,7 +242,10 @@ void Canvas::points(const std::string& series, const std::vector<double>& x, con
   pls_->width(1);
   pls_->lsty(1);
   if (!bx.empty()) pls_->erry(int(bx.size()), bx.data(), lo.data(), hi.data());
+  // Markers are glyphs: 0.7 of the text's size, so that neighbouring points stay apart.
+  pls_->schr(0, 0.7);
   if (!px.empty()) pls_->string(int(px.size()), px.data(), py.data(), glyph(symbol));
+  pls_->schr(0, 1.0);
 }
 
 void Canvas::line(const std::string& series, const std::vector<double>& x, const std::vector<double>& y, int colour,
@@ -244,7 +274,7 @@ double Canvas::draw_legend(const std::vector<LegendEntry>& entries, double left_
   const int n = int(entries.size());
   std::vector<PLINT> opt(n), text_colours(n, 1), line_colours(n), line_styles(n), symbol_colours(n), symbol_numbers(n, 1);
   std::vector<PLINT> box_colours(n, 0), box_patterns(n, 0);
-  std::vector<PLFLT> line_widths(n, 2), symbol_scales(n, 1), box_scales(n, 0.8), box_widths(n, 0);
+  std::vector<PLFLT> line_widths(n, 2), symbol_scales(n, 0.7), box_scales(n, 0.8), box_widths(n, 0);
   std::vector<const char*> texts(n), symbols(n);
   for (int i = 0; i < n; ++i) {
     const auto& e = entries[i];

@@ -85,8 +85,9 @@ std::vector<Polyline> contour_lines(const std::vector<double>& x, const std::vec
 
 class Canvas {
  public:
-  // Opens the file; `panels_x` x `panels_y` sub-pages, filled in order by panel().
-  Canvas(const std::string& path, FigureSize size, int panels_x = 1, int panels_y = 1);
+  // Opens the file; `panels_x` x `panels_y` cells, filled in order by panel(). When fewer
+  // than all cells hold a panel (`panels`), the key goes into the last cell.
+  Canvas(const std::string& path, FigureSize size, int panels_x = 1, int panels_y = 1, int panels = 0);
   ~Canvas();
   Canvas(const Canvas&) = delete;
   Canvas& operator=(const Canvas&) = delete;
@@ -133,8 +134,8 @@ class Canvas {
   Axis x_, y_;
   std::string panel_;
   double char_mm_ = 3;
-  double page_w_ = 0, page_h_ = 0, key_w_ = 0;  // mm
-  int cols_ = 1, rows_ = 1, next_panel_ = 0;
+  double page_w_ = 0, page_h_ = 0, key_w_ = 0, plot_w_mm_ = 0, plot_h_mm_ = 0;  // mm
+  int cols_ = 1, rows_ = 1, panels_ = 1, next_panel_ = 0;
   int next_sequential_ = 16;
   std::vector<TableRow> table_;
 };

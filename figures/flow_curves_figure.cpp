@@ -23,7 +23,7 @@ void draw_flow_curves(const FitReport& r, const std::string& path, FigureSize si
   const Axis x = log_axis(rates, "shear rate " + labels::rate, units::rate),
              y = log_axis(S, "shear stress S", units::stress);
   auto [cols, rows] = panel_grid(mus.size());
-  Canvas cv(path, size, cols, rows);
+  Canvas cv(path, size, cols, rows, int(mus.size()));
   std::vector<int> colours;
   for (std::size_t k = 0; k < phis.size(); ++k) colours.push_back(cv.sequential(k, phis.size()));
   // One key for every panel: the branches, and the colour scale of every phi of the figure.

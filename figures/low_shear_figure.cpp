@@ -14,7 +14,7 @@ void draw_low_shear(const FitReport& r, const std::string& path, FigureSize size
   mus = labels::distinct(mus);
   const Axis x = linear_axis(phis, "area fraction " + labels::phi), y = log_axis(S, "shear stress S", units::stress);
   auto [cols, rows] = panel_grid(mus.size());
-  Canvas cv(path, size, cols, rows);
+  Canvas cv(path, size, cols, rows, int(mus.size()));
   using Field = std::optional<analysis::MethodLimit> analysis::LowShearLimit::*;
   struct Method {
     const char *name, *series;
@@ -25,7 +25,12 @@ void draw_low_shear(const FitReport& r, const std::string& path, FigureSize size
                             {"QS", "QS", &analysis::LowShearLimit::QS, 3, 5},
                             {"SC", "SC", &analysis::LowShearLimit::SC, 4, 6}};
   std::vector<LegendEntry> legend;
-  for (const auto& method : methods) legend.push_back({method.name, method.colour, method.symbol, 0});
+  for (const auto& method : methods)  // only the methods the run set has
+    for (const auto& l : r.low_shear)
+      if (l.*(method.field)) {
+        legend.push_back({method.name, method.colour, method.symbol, 0});
+        break;
+      }
   cv.key(legend);
   for (double m : mus) {
     cv.panel(x, y, labels::mu_is(m));

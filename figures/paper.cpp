@@ -129,7 +129,7 @@ PaperResult run_paper(const PaperOptions& options) {
   result.figures = fitted.figures.files;
   result.skipped = fitted.figures.skipped;
   result.fitted = true;
-  fmt::print("wrote {}/fit.json, {}/report.md and {} figure(s)\n", o.dir, o.dir, result.figures.size());
+  fmt::print("wrote {}/fit.json, {}/report.md and {} figure file(s)\n", o.dir, o.dir, result.figures.size());
   for (const auto& [kind, why] : result.skipped) fmt::print("  no {} figure: {}\n", kind, why);
   return result;
 }
