@@ -71,7 +71,7 @@ void register_fit(CLI::App& app) {
 #else
       r = run_fit(a->runs, a->out, o);
 #endif
-      fmt::print("read {} run file(s), skipped {}; wrote {}/fit.json, {}/report.md and {} figure(s)\n", r.files.size(),
+      fmt::print("read {} run file(s), skipped {}; wrote {}/fit.json, {}/report.md and {} figure file(s)\n", r.files.size(),
                  r.skipped.size(), a->out, a->out, figures);
       for (const auto& [file, why] : r.skipped) fmt::print("  skipped {}: {}\n", file, why);
       for (const auto& m : r.per_mu) {
