@@ -2,6 +2,7 @@
 // (data/paper/tiny) run through the farm with the real `granular` binary, then the fit and
 // the figures. Checks the report's structure, that each figure written is a PNG of the
 // requested size, that kinds not written say why, and that a second run resumes (nothing left).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -58,6 +59,23 @@ TEST(PaperTiny, PlansRunsFitsAndDrawsThenResumes) {
     EXPECT_TRUE(fs::exists(fs::path(f).replace_extension(".pdf")));
     EXPECT_TRUE(fs::exists(fs::path(f).replace_extension(".csv")));
   }
+  // The fitted critical fractions reach the figure: each phi_C / phi_S / phi_L of fit.json
+  // is a point of the phase diagram's table with its error, at its mu.
+  std::ifstream pf(dir + "/phase_diagram.csv");
+  std::vector<std::string> phase;
+  for (std::string line; std::getline(pf, line);) phase.push_back(line);
+  std::size_t fitted = 0;
+  for (const auto& row : j["per_mu"])
+    for (const char* name : {"phi_C", "phi_S", "phi_L"})
+      if (row.contains(name)) {
+        ++fitted;
+        const std::string tail = fmt::format(",{:.17g},\"area fraction phi\",1,{:.17g},{:.17g},", double(row["mu"]),
+                                             double(row[name]["value"]), double(row[name]["stderr"]));
+        bool found = false;
+        for (const auto& l : phase) found |= l.find(std::string(",") + name + ",point,") != std::string::npos && l.find(tail) != std::string::npos;
+        EXPECT_TRUE(found) << name << " at mu " << row["mu"] << " not drawn";
+      }
+  EXPECT_GE(fitted, 1u) << "the tiny scale fits no critical fraction";
   // Sweeps and QS runs exist, so these kinds must be there whatever the fits did.
   for (const char* stem : {"flow_curves", "jammed_fraction", "macroscopic_friction"})
     EXPECT_TRUE(fs::exists(dir + "/" + stem + ".png")) << stem;
