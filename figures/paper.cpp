@@ -123,11 +123,13 @@ PaperResult run_paper(const PaperOptions& options) {
   }
 
   // One read and analysis: the figures, then fit.json and report.md embedding them.
-  const auto fitted = fit_with_figures({runs_root.string()}, o.dir, o.analysis, o.size);
+  std::vector<std::string> extensions = {"png", "pdf"};
+  if (o.svg) extensions.push_back("svg");
+  const auto fitted = fit_with_figures({runs_root.string()}, o.dir, o.analysis, o.size, extensions);
   result.figures = fitted.figures.files;
   result.skipped = fitted.figures.skipped;
   result.fitted = true;
-  fmt::print("wrote {}/fit.json, {}/report.md and {} figure(s)\n", o.dir, o.dir, result.figures.size());
+  fmt::print("wrote {}/fit.json, {}/report.md and {} figure file(s)\n", o.dir, o.dir, result.figures.size());
   for (const auto& [kind, why] : result.skipped) fmt::print("  no {} figure: {}\n", kind, why);
   return result;
 }

@@ -2,6 +2,7 @@
 // (data/paper/tiny) run through the farm with the real `granular` binary, then the fit and
 // the figures. Checks the report's structure, that each figure written is a PNG of the
 // requested size, that kinds not written say why, and that a second run resumes (nothing left).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -44,16 +45,37 @@ TEST(PaperTiny, PlansRunsFitsAndDrawsThenResumes) {
   md << mf.rdbuf();
   EXPECT_EQ(md.str().rfind("# Fit report", 0), 0u);
 
-  // Every kind is either drawn (a PNG of the requested size, embedded in the report) or skipped with a reason.
-  EXPECT_EQ(r.figures.size() + r.skipped.size(), all_figure_kinds().size());
+  // Every kind is either drawn (a PNG of the requested size, embedded in the report, and a
+  // PDF and a CSV beside it) or skipped with a reason.
+  EXPECT_EQ(r.figures.size(), 2 * (all_figure_kinds().size() - r.skipped.size()));  // PNG + PDF
   for (const auto& [kind, why] : r.skipped) EXPECT_FALSE(why.empty()) << kind;
   for (const auto& f : r.figures) {
     SCOPED_TRACE(f);
+    if (fs::path(f).extension() != ".png") continue;
     const test::Image img = test::read_png(f);
     EXPECT_EQ(img.width, 400);
     EXPECT_EQ(img.height, 300);
     EXPECT_NE(md.str().find("](" + fs::path(f).filename().string() + ")"), std::string::npos);
+    EXPECT_TRUE(fs::exists(fs::path(f).replace_extension(".pdf")));
+    EXPECT_TRUE(fs::exists(fs::path(f).replace_extension(".csv")));
   }
+  // The fitted critical fractions reach the figure: each phi_C / phi_S / phi_L of fit.json
+  // is a point of the phase diagram's table with its error, at its mu.
+  std::ifstream pf(dir + "/phase_diagram.csv");
+  std::vector<std::string> phase;
+  for (std::string line; std::getline(pf, line);) phase.push_back(line);
+  std::size_t fitted = 0;
+  for (const auto& row : j["per_mu"])
+    for (const char* name : {"phi_C", "phi_S", "phi_L"})
+      if (row.contains(name)) {
+        ++fitted;
+        const std::string tail = fmt::format(",{:.17g},\"area fraction phi\",1,{:.17g},{:.17g},", double(row["mu"]),
+                                             double(row[name]["value"]), double(row[name]["stderr"]));
+        bool found = false;
+        for (const auto& l : phase) found |= l.find(std::string(",") + name + ",point,") != std::string::npos && l.find(tail) != std::string::npos;
+        EXPECT_TRUE(found) << name << " at mu " << row["mu"] << " not drawn";
+      }
+  EXPECT_GE(fitted, 1u) << "the tiny scale fits no critical fraction";
   // Sweeps and QS runs exist, so these kinds must be there whatever the fits did.
   for (const char* stem : {"flow_curves", "jammed_fraction", "macroscopic_friction"})
     EXPECT_TRUE(fs::exists(dir + "/" + stem + ".png")) << stem;
