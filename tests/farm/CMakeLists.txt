@@ -16,5 +16,8 @@ add_dependencies(farm_sweep_tests ${farm_exe})
 target_link_libraries(farm_sweep_tests PRIVATE granular_farm granular_test_main)
 target_compile_definitions(farm_sweep_tests PRIVATE
   FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" FARM_GRANULAR_EXE="$<TARGET_FILE:${farm_exe}>"
-  FARM_MPIRUN="$<$<BOOL:${GRANULAR_FARM_HAVE_MPI}>:${FARM_MPIRUN}>")
+  FARM_MPIRUN="$<$<BOOL:${GRANULAR_FARM_HAVE_MPI}>:${FARM_MPIRUN}>"
+  FARM_HOLD_SHIM="$<TARGET_FILE:granular_hold>")
+# The hold shim of tests/reliability holds a run at a commit the test chose (docs/RELIABILITY.md).
+add_dependencies(farm_sweep_tests granular_hold)
 gtest_discover_tests(farm_sweep_tests PROPERTIES LABELS "farm" DISCOVERY_TIMEOUT 30)

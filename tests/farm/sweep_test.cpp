@@ -4,6 +4,7 @@
 // rejected before anything runs.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -44,11 +45,20 @@ fs::path fresh(const std::string& name, int snapshot = 100) {
   return d;
 }
 
-pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
+using Env = std::map<std::string, std::string>;
+
+pid_t spawn(const std::vector<std::string>& args, const fs::path& log, const Env& env = {}) {
   std::vector<std::string> a = args;
   std::vector<char*> argv;
   for (auto& s : a) argv.push_back(s.data());
   argv.push_back(nullptr);
+  std::vector<std::string> kv;
+  for (char** e = environ; *e; ++e)
+    if (!env.count(std::string(*e).substr(0, std::string(*e).find('=')))) kv.emplace_back(*e);
+  for (const auto& [k, v] : env) kv.push_back(k + "=" + v);
+  std::vector<char*> envp;
+  for (auto& s : kv) envp.push_back(s.data());
+  envp.push_back(nullptr);
   const pid_t pid = fork();
   if (pid == 0) {
     FILE* f = std::fopen(log.c_str(), "a");
@@ -56,16 +66,73 @@ pid_t spawn(const std::vector<std::string>& args, const fs::path& log) {
       dup2(fileno(f), 1);
       dup2(fileno(f), 2);
     }
-    execv(argv[0], argv.data());
+    execve(argv[0], argv.data(), envp.data());
     _exit(127);
   }
   return pid;
+}
+
+std::string slurp(const fs::path& p);
+
+// The hold shim (tests/reliability/hold_shim.c): every run whose file ends with one of
+// `files` holds at its first commit until DIR/release exists. A hold is a state the run stays
+// in, so the test needs no race with the run's own end.
+struct Holds {
+  fs::path dir;
+  explicit Holds(const fs::path& d) : dir(d) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  Env env(const std::vector<std::string>& files) const {
+    std::string match;
+    for (const auto& f : files) {  // appended: GCC 12 warns falsely on "/" + f (-Wrestrict, its bug 105329)
+      if (!match.empty()) match += ':';
+      match += '/';
+      match += f;
+    }
+    return {{"LD_PRELOAD", FARM_HOLD_SHIM}, {"GRANULAR_HOLD_DIR", dir.string()}, {"GRANULAR_HOLD_AT", "1"},
+            {"GRANULAR_HOLD_EACH", "1"}, {"GRANULAR_HOLD_EVENT", "commit"}, {"GRANULAR_HOLD_MATCH", match}};
+  }
+  // Held pid -> the file it committed.
+  std::map<long, std::string> held() const {
+    std::map<long, std::string> h;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("held.", 0) != 0) continue;
+      std::istringstream in(slurp(e.path()));
+      long n = 0;
+      std::string path;
+      if (in >> n >> path) h[std::stol(name.substr(5))] = fs::path(path).filename().string();
+    }
+    return h;
+  }
+  bool signalled(long pid) const { return fs::exists(dir / ("signalled." + std::to_string(pid))); }
+  void release() const { std::ofstream(dir / "release") << "go\n"; }
+};
+
+ino_t inode(const fs::path& p) {
+  struct stat st {};
+  return ::stat(p.c_str(), &st) == 0 ? st.st_ino : 0;
 }
 
 int wait_for(pid_t pid) {
   int st = 0;
   waitpid(pid, &st, 0);
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+// As wait_for, but a process still there after `limit` (a hung launcher) is SIGKILLed and
+// reported as -1: the test fails instead of hanging.
+int wait_for(pid_t pid, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  int st = 0;
+  while (std::chrono::steady_clock::now() < end) {
+    if (waitpid(pid, &st, WNOHANG) == pid) return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, &st, 0);
+  return -1;
 }
 
 int run(const std::vector<std::string>& args, const fs::path& log) { return wait_for(spawn(args, log)); }
@@ -131,19 +198,6 @@ pid_t parent_of(long pid) {
   return ppid;
 }
 
-// Stops a run with SIGSTOP, so that the test decides when it dies instead of racing its
-// end; true if it is now stopped (false: it had already finished).
-bool freeze(long pid) {
-  if (kill(pid_t(pid), SIGSTOP) != 0) return false;
-  for (int i = 0; i < 500; ++i) {
-    const char st = process_state(pid);
-    if (st == 'T' || st == 't') return true;
-    if (st == 0 || st == 'Z' || st == 'X') return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return false;
-}
-
 json manifest(const fs::path& dir) { return json::parse(slurp(dir / "sweep.json")); }
 
 const json& entry(const json& m, const std::string& name) {
@@ -194,19 +248,19 @@ TEST(Sweep, MpiFarmOfSixRunsEqualsTheSerialRuns) {
   EXPECT_EQ(starts[5].second, 200);
 }
 
-// The long run is frozen (SIGSTOP) as soon as it has committed its first checkpoint and
-// killed (SIGKILL) once the short runs are done: no race with the run's own end, however
-// loaded the machine is.
+// The long run is held at its first commit (the hold shim) and killed (SIGKILL) once the
+// short runs are done: no race with the run's own end, however fast or loaded the machine.
 TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
   const fs::path d = fresh("kill_and_resume", 0);
-  // One long run (started first) and three short ones that finish while it runs.
+  // One long run (started first) and three short ones that finish while it is held.
   std::ofstream(d / "plan.toml") << "base = \"base.toml\"\n[grid]\n\"protocol.steps\" = [300, 200, 400, 200000]\n";
   const farm::Plan plan = farm::load_plan((d / "plan.toml").string());
   const std::string long_run = plan.runs[3].name;
   const fs::path out = d / "out";
   const std::vector<std::string> sweep = {kExe, "sweep", (d / "plan.toml").string(), "-o", out.string(),
                                           "--jobs", "2", "--local"};
-  const pid_t farm = spawn(sweep, d / "sweep1.log");
+  const Holds holds(d / "hold");
+  const pid_t farm = spawn(sweep, d / "sweep1.log", holds.env({plan.runs[3].file()}));
   auto read_manifest = [&](json& m) {
     if (!fs::exists(out / "sweep.json")) return false;
     try {
@@ -216,28 +270,20 @@ TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
     }
     return true;
   };
-  // Freeze the long run once it has committed its first checkpoint.
+  // Wait for the hold of the long run and for the other worker to finish the three short
+  // runs; both are states that last (the held run cannot end), the bound only guards a hang.
   long victim = 0;
-  for (int i = 0; i < 6000 && victim == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    json m;
-    if (!read_manifest(m)) continue;
-    const json& e = entry(m, long_run);
-    if (e["state"] != "running" || !fs::exists(out / plan.runs[3].file())) continue;
-    const long pid = e["attempts"].back()["pid"].get<long>();
-    ASSERT_TRUE(freeze(pid)) << "the long run ended before it could be frozen\n" << slurp(d / "sweep1.log");
-    victim = pid;
-  }
-  ASSERT_GT(victim, 0) << slurp(d / "sweep1.log");
-  // The other worker finishes the three short runs meanwhile.
   int done = 0;
-  for (int i = 0; i < 12000 && done < 3; ++i) {
+  for (int i = 0; i < 36000 && (victim == 0 || done < 3); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    for (const auto& [pid, file] : holds.held())
+      if (file == plan.runs[3].file()) victim = pid;
     json m;
     if (!read_manifest(m)) continue;
     done = 0;
     for (const auto& r : m["runs"]) done += r["state"] == "done";
   }
+  ASSERT_GT(victim, 0) << "the long run never held at its first commit\n" << slurp(d / "sweep1.log");
   ASSERT_EQ(done, 3) << slurp(d / "sweep1.log");
   ASSERT_EQ(kill(pid_t(victim), SIGKILL), 0);
   EXPECT_EQ(wait_for(farm), 1) << slurp(d / "sweep1.log");  // a run failed
@@ -245,10 +291,13 @@ TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
   EXPECT_EQ(entry(m1, long_run)["state"], "failed");
   EXPECT_EQ(entry(m1, long_run)["attempts"][0]["signal"], SIGKILL);
   EXPECT_EQ(m1["invocations"][0]["runs_done"], 3);
-  std::map<std::string, fs::file_time_type> mtimes;
+  // A rewrite renames a new file over the old one: the inode tells, whatever the clock.
+  std::map<std::string, ino_t> inodes;
+  std::map<std::string, std::string> bytes;
   for (std::size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(entry(m1, plan.runs[k].name)["state"], "done");
-    mtimes[plan.runs[k].name] = fs::last_write_time(out / plan.runs[k].file());
+    inodes[plan.runs[k].name] = inode(out / plan.runs[k].file());
+    bytes[plan.runs[k].name] = slurp(out / plan.runs[k].file());
   }
   const h5md::Reader partial((out / plan.runs[3].file()).string());
   ASSERT_TRUE(partial.has_checkpoint());
@@ -262,7 +311,8 @@ TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
   EXPECT_EQ(m2["invocations"][1]["runs_already_done"], 3);
   for (std::size_t k = 0; k < 3; ++k) {
     EXPECT_EQ(entry(m2, plan.runs[k].name)["attempts"].size(), 1u);
-    EXPECT_EQ(fs::last_write_time(out / plan.runs[k].file()), mtimes[plan.runs[k].name]);
+    EXPECT_EQ(inode(out / plan.runs[k].file()), inodes[plan.runs[k].name]) << plan.runs[k].name << " was rewritten";
+    EXPECT_EQ(slurp(out / plan.runs[k].file()), bytes[plan.runs[k].name]) << plan.runs[k].name << " was changed";
   }
   const json& e = entry(m2, long_run);
   EXPECT_EQ(e["state"], "done");
@@ -274,11 +324,12 @@ TEST(Sweep, KilledWorkerLosesOnlyItsRunAndTheSecondInvocationCompletesTheSet) {
   expect_same_run((out / plan.runs[3].file()).string(), (d / "serial_long.h5").string());
 }
 
-// Two long runs on two ranks are frozen (SIGSTOP) until a third rank has done the short runs,
-// then let go (SIGCONT) and one rank is SIGKILLed at once. The launcher then tears down the
+// Two long runs on two ranks are held at their first commit (the hold shim) until a third
+// rank has done the short runs; then one rank is SIGKILLed. The launcher tears down the
 // other ranks by process group (SIGTERM, then SIGKILL after odls_base_sigkill_timeout = 1 s);
 // each run, in a process group of its own, gets SIGTERM (parent death or its worker) but not
-// that SIGKILL, writes its checkpoint, and the same command resumes both.
+// that SIGKILL. Once both have handled it they are let go: each writes its checkpoint, and
+// the same command resumes both. No step of this races a run's own end.
 TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
   const std::string mpirun = FARM_MPIRUN;
   if (mpirun.empty()) GTEST_SKIP() << "built without MPI";
@@ -289,13 +340,27 @@ TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
   const fs::path out = d / "out";
   setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
-  const std::vector<std::string> sweep = {mpirun, "--oversubscribe", "-n", "4", kExe, "sweep",
-                                          (d / "plan.toml").string(), "-o", out.string()};
-  const pid_t job = spawn(sweep, d / "mpirun1.log");
+  const Holds holds(d / "hold");
+  // The shim goes to the ranks (and the runs they start) only, not into mpirun itself.
+  Env env = holds.env({long_runs[0]->file(), long_runs[1]->file()});
+  std::vector<std::string> launch = {mpirun, "--oversubscribe", "-n", "4"};
+  for (const auto& [k, v] : env) launch.insert(launch.end(), {"-x", k + "=" + v});
+  env.clear();
+  const std::vector<std::string> tail = {kExe, "sweep", (d / "plan.toml").string(), "-o", out.string()};
+  const std::vector<std::string> sweep = [&] {
+    std::vector<std::string> a = {mpirun, "--oversubscribe", "-n", "4"};
+    a.insert(a.end(), tail.begin(), tail.end());
+    return a;
+  }();
+  launch.insert(launch.end(), tail.begin(), tail.end());
+  const pid_t job = spawn(launch, d / "mpirun1.log", env);
   std::vector<long> child(2, 0);
   bool short_done = false;
-  for (int i = 0; i < 12000 && !(child[0] && child[1] && short_done); ++i) {
+  for (int i = 0; i < 36000 && !(child[0] && child[1] && short_done); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    for (const auto& [pid, file] : holds.held())
+      for (std::size_t k = 0; k < 2; ++k)
+        if (file == long_runs[k]->file()) child[k] = pid;
     if (!fs::exists(out / "sweep.json")) continue;
     json m;
     try {
@@ -303,32 +368,33 @@ TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
     } catch (const std::exception&) {
       continue;
     }
-    for (std::size_t k = 0; k < 2; ++k) {
-      if (child[k]) continue;
-      const json& e = entry(m, long_runs[k]->name);
-      if (e["state"] != "running" || !fs::exists(out / long_runs[k]->file())) continue;
-      const long pid = e["attempts"].back()["pid"].get<long>();
-      ASSERT_TRUE(freeze(pid)) << "a long run ended before it could be frozen\n" << slurp(d / "mpirun1.log");
-      child[k] = pid;
-    }
     short_done = entry(m, plan.runs[0].name)["state"] == "done" && entry(m, plan.runs[1].name)["state"] == "done";
   }
   ASSERT_TRUE(child[0] && child[1] && short_done) << slurp(d / "mpirun1.log");
   // The rank of the first long run is that run's parent.
   const pid_t rank = parent_of(child[0]);
   ASSERT_GT(rank, 1);
-  // Let the runs go on, then kill the rank at once (a stopped run whose parent dies would
-  // get SIGHUP: its process group is orphaned). Both are far from their end.
-  for (long c : child) ASSERT_EQ(kill(pid_t(c), SIGCONT), 0);
   ASSERT_EQ(kill(rank, SIGKILL), 0);
-  EXPECT_NE(wait_for(job), 0);  // the launcher ends the job
+  // Both held runs get SIGTERM (their handler runs while held), then go on to their stop.
   for (long c : child) {
-    for (int i = 0; i < 6000 && process_state(c) != 0 && process_state(c) != 'Z'; ++i)
+    for (int i = 0; i < 12000 && !holds.signalled(c); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    EXPECT_TRUE(holds.signalled(c)) << "run " << c << " never got SIGTERM";
+  }
+  holds.release();
+  const int launcher = wait_for(job, std::chrono::minutes(2));
+  EXPECT_NE(launcher, -1) << "mpirun did not end within 2 min of its rank's kill\n" << slurp(d / "mpirun1.log");
+  EXPECT_NE(launcher, 0);  // the launcher ends the job
+  for (long c : child) {
+    for (int i = 0; i < 12000 && process_state(c) != 0 && process_state(c) != 'Z'; ++i)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ASSERT_TRUE(process_state(c) == 0 || process_state(c) == 'Z') << "an orphaned run did not stop";
   }
-  std::map<std::string, fs::file_time_type> mtimes;
-  for (std::size_t k = 0; k < 2; ++k) mtimes[plan.runs[k].name] = fs::last_write_time(out / plan.runs[k].file());
+  std::map<std::string, ino_t> inodes;
+  std::map<std::string, std::string> bytes;
+  for (std::size_t k = 0; k < 2; ++k) {
+    inodes[plan.runs[k].name] = inode(out / plan.runs[k].file());
+    bytes[plan.runs[k].name] = slurp(out / plan.runs[k].file());
+  }
   for (const auto* r : long_runs) {
     // The run got SIGTERM through its parent-death signal, not SIGKILL: a checkpoint.
     const h5md::Reader partial((out / r->file()).string());
@@ -341,7 +407,8 @@ TEST(Sweep, KilledMpiRankLosesOnlyItsRunAndTheSameCommandResumesIt) {
   EXPECT_EQ(m["invocations"][1]["runs_to_do"], 2);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(entry(m, plan.runs[k].name)["attempts"].size(), 1u);
-    EXPECT_EQ(fs::last_write_time(out / plan.runs[k].file()), mtimes[plan.runs[k].name]);
+    EXPECT_EQ(inode(out / plan.runs[k].file()), inodes[plan.runs[k].name]) << plan.runs[k].name << " was rewritten";
+    EXPECT_EQ(slurp(out / plan.runs[k].file()), bytes[plan.runs[k].name]) << plan.runs[k].name << " was changed";
   }
   for (const auto* r : long_runs) {
     const json& e = entry(m, r->name);

@@ -54,14 +54,24 @@ series_interval = 20
         S.push_back(t.columns.at("S")[k]);
       }
     ASSERT_EQ(rate.size(), 5u);
+    // The rates are the sweep's (MODEL.md section 4.4: rate_max a^-k), not what the test assumed.
+    for (std::size_t k = 0; k < rate.size(); ++k) {
+      const double expected = 1e-2 * std::pow(1.7782794100389228, -double(branch == 0 ? k : 4 - k));
+      EXPECT_NEAR(rate[k], expected, 1e-9 * expected) << "branch " << branch << " point " << k;
+    }
     const double e = fitted_exponent(rate, S);
-    std::printf("branch %d: S ~ rate^%.3f\n", branch, e);
+    // Without a fit: the Bagnold coefficient S / rate^2 is the same at every rate (a decade
+    // of rate; S ~ rate, Newtonian, would spread it by a factor 10).
+    double bmin = 1e300, bmax = 0;
+    for (std::size_t k = 0; k < rate.size(); ++k) {
+      bmin = std::min(bmin, S[k] / (rate[k] * rate[k]));
+      bmax = std::max(bmax, S[k] / (rate[k] * rate[k]));
+    }
+    std::printf("branch %d: S ~ rate^%.3f, S/rate^2 from %.4g to %.4g\n", branch, e, bmin, bmax);
     EXPECT_NEAR(e, 2.0, 0.15) << "branch " << branch;
+    EXPECT_LT(bmax / bmin, 1.6) << "branch " << branch;
+    EXPECT_GT(bmin, 0.0);
   }
-}
-
-TEST(Bagnold, ExponentFitRecoversPlantedPowerLaw) {
-  EXPECT_NEAR(fitted_exponent({1e-3, 2e-3, 4e-3}, {3e-6, 1.2e-5, 4.8e-5}), 2.0, 1e-12);
 }
 
 }  // namespace

@@ -1,7 +1,12 @@
 // Ensembles ([system] samples = K): one file per sample, seed + k, each from its own random
 // state; a finished ensemble is not rerun. Below jamming every sample's QS stress is < S_th.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
+#include <fstream>
+#include <iterator>
+
+#include "commit_hook.hpp"
 #include "protocol_test_util.hpp"
 #include "sim/protocol/ensemble.hpp"
 
@@ -52,10 +57,32 @@ strain_step = 1e-6
   }
   EXPECT_NE(first_positions[0], first_positions[1]);
   EXPECT_NE(first_positions[1], first_positions[2]);
-  // Running the ensemble again finds every sample complete and leaves the files alone.
-  const auto stamp = std::filesystem::last_write_time(sample_path(out, 1));
-  ASSERT_EQ(run_ensemble(base, test::quiet_options(out, false), 0, 3), 0);
-  EXPECT_EQ(std::filesystem::last_write_time(sample_path(out, 1)), stamp);
+  // Running the ensemble again finds every sample complete and leaves the files alone: no
+  // commit at all (a rewrite renames a new file over the old one, whatever the clock's
+  // resolution), the same inode and the same bytes.
+  std::vector<ino_t> inodes;
+  std::vector<std::string> bytes;
+  for (int k = 0; k < 3; ++k) {
+    struct stat st {};
+    ASSERT_EQ(::stat(sample_path(out, k).c_str(), &st), 0);
+    inodes.push_back(st.st_ino);
+    std::ifstream in(sample_path(out, k), std::ios::binary);
+    bytes.emplace_back(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  std::vector<std::string> commits;
+  test::on_commit([&](const std::string& path) { commits.push_back(path); });
+  const int rc = run_ensemble(base, test::quiet_options(out, false), 0, 3);
+  test::on_commit({});
+  ASSERT_EQ(rc, 0);
+  EXPECT_TRUE(commits.empty()) << commits.size() << " commits, first " << (commits.empty() ? "" : commits.front());
+  for (int k = 0; k < 3; ++k) {
+    struct stat st {};
+    ASSERT_EQ(::stat(sample_path(out, k).c_str(), &st), 0);
+    EXPECT_EQ(st.st_ino, inodes[k]) << "sample " << k << " was replaced";
+    std::ifstream in(sample_path(out, k), std::ios::binary);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()), bytes[k])
+        << "sample " << k << " was changed";
+  }
 }
 
 }  // namespace

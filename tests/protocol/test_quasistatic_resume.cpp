@@ -5,9 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <thread>
-
+#include "commit_hook.hpp"
 #include "protocol_test_util.hpp"
 
 namespace granular {
@@ -47,9 +45,14 @@ double checkpoint_step(const std::string& path) {
 TEST(QuasistaticResume, KilledFireRunResumesBitForBit) {
   const std::string whole = test::temp_path("qs_whole.h5"), killed = test::temp_path("qs_killed.h5");
   std::filesystem::remove(killed);
+  // The child SIGKILLs itself at its first commit past step 3000 (commit_hook.hpp: no race
+  // with the run's end).
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
+    test::on_commit([&](const std::string& path) {
+      if (path == killed && checkpoint_step(killed) >= 3000) raise(SIGKILL);
+    });
     int rc = 1;
     try {
       rc = test::run_config(qs_resume_config(), killed);
@@ -57,13 +60,9 @@ TEST(QuasistaticResume, KilledFireRunResumesBitForBit) {
     }
     _exit(rc);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (checkpoint_step(killed) < 3000 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  kill(child, SIGKILL);
   int status = 0;
   waitpid(child, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before it could be killed";
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the child was not killed at its commit";
   {
     RunDriver d(qs_resume_config(), test::quiet_options(killed, false));
     ASSERT_TRUE(d.prepare());

@@ -58,5 +58,53 @@ series_interval = 100
   EXPECT_NEAR(test::summary(path, "shear_rate_mean"), 0.5 * (a + b), 0.01 * a);
 }
 
+// The controller's law itself (MODEL.md section 4.3), step by step: with a row after every
+// step, the rate of row k+1 must be the rate of row k plus dt (S0 - S_k)/Q, S_k the row's
+// shear stress (-virial_xy/V of the contact forces, MODEL.md section 5). The increments are
+// computed here from the recorded series: a wrong sign, gain, stress or an integral term fails.
+TEST(StressControl, RateFollowsTheControlLawStepByStep) {
+  const std::string path = test::temp_path("sc_law.h5");
+  const double S0 = 1e-4, Q = 100;
+  const RunConfig c = parse_config(R"(
+[system]
+N = 64
+phi = 0.80
+seed = 7
+[contact]
+mu = 0.5
+[protocol]
+kind = "stress"
+steps = 400
+warmup_steps = 0
+target_stress = 1e-4
+Q = 100
+initial_shear_rate = 1e-3
+[output]
+series_interval = 1
+)",
+                                   "sc law test");
+  ASSERT_EQ(test::run_config(c, path), 0);
+  h5md::Reader r(path);
+  const double dt = r.run_number("dt");
+  const auto rate = r.series("shear_rate"), S = r.series("shear_stress");
+  ASSERT_EQ(rate.value.size(), 401u);
+  ASSERT_EQ(S.step, rate.step);
+  double moved = 0, worst = 0;
+  std::size_t checked = 0;
+  for (std::size_t k = 1; k + 1 < rate.value.size(); ++k) {
+    ASSERT_EQ(rate.step[k + 1], rate.step[k] + 1);
+    const double increment = dt * (S0 - S.value[k]) / Q;
+    const double residual = rate.value[k + 1] - (rate.value[k] + increment);
+    worst = std::max(worst, std::fabs(residual) / std::fabs(increment));
+    EXPECT_LE(std::fabs(residual), 1e-9 * std::fabs(increment) + 1e-15 * std::fabs(rate.value[k]))
+        << "step " << rate.step[k] << ": rate " << rate.value[k] << " -> " << rate.value[k + 1] << ", law says "
+        << rate.value[k] + increment;
+    moved += std::fabs(increment);
+    ++checked;
+  }
+  std::printf("%zu steps checked, worst residual %.2g of the increment\n", checked, worst);
+  EXPECT_GT(moved, 1e-3 * 1e-3) << "the stress must differ from S0 so that the law is tested";
+}
+
 }  // namespace
 }  // namespace granular

@@ -6,9 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
-#include <thread>
-
+#include "commit_hook.hpp"
 #include "protocol_test_util.hpp"
 
 namespace granular {
@@ -50,10 +48,14 @@ std::size_t table_rows(const std::string& path) {
 TEST(SweepResume, KilledSweepResumesBitForBit) {
   const std::string whole = test::temp_path("sweep_whole.h5"), killed = test::temp_path("sweep_killed.h5");
   std::filesystem::remove(killed);
-  // The killed run: a child process writes the file and is killed once two rates are done.
+  // The killed run: a child process writes the file and SIGKILLs itself at the first commit
+  // that holds two rates (commit_hook.hpp: no race with the run's end).
   const pid_t child = fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
+    test::on_commit([&](const std::string& path) {
+      if (path == killed && table_rows(killed) >= 2) raise(SIGKILL);
+    });
     int rc = 1;
     try {
       rc = test::run_config(resume_config(), killed);
@@ -61,13 +63,9 @@ TEST(SweepResume, KilledSweepResumesBitForBit) {
     }
     _exit(rc);
   }
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (table_rows(killed) < 2 && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  kill(child, SIGKILL);
   int status = 0;
   waitpid(child, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the child finished before it could be killed";
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "the child was not killed at its commit";
   const std::size_t done = table_rows(killed);
   ASSERT_GE(done, 2u);
   ASSERT_LT(done, 6u);

@@ -6,8 +6,14 @@ include(GoogleTest)
 set(RELIABILITY_WORK_DIR ${CMAKE_CURRENT_BINARY_DIR}/work)
 file(MAKE_DIRECTORY ${RELIABILITY_WORK_DIR})
 
-add_library(reliability_support STATIC child_process.cpp file_compare.cpp committed_prefix.cpp kill_harness.cpp)
+# The hold shim (LD_PRELOAD): holds a run at its n-th commit until the test releases it, so
+# that kills and stop signals land where the test chose (hold_shim.c, docs/RELIABILITY.md).
+add_library(granular_hold MODULE hold_shim.c)
+target_link_libraries(granular_hold PRIVATE ${CMAKE_DL_LIBS})
+add_library(reliability_support STATIC child_process.cpp file_compare.cpp committed_prefix.cpp kill_harness.cpp hold.cpp)
 target_link_libraries(reliability_support PUBLIC granular_h5md GTest::gtest)
+target_compile_definitions(reliability_support PRIVATE GRANULAR_HOLD_SHIM="$<TARGET_FILE:granular_hold>")
+add_dependencies(reliability_support granular_hold)
 
 function(reliability_test name)
   add_executable(${name} ${ARGN})
@@ -27,6 +33,14 @@ if("cmd_sweep.cpp" IN_LIST reliability_cli_sources)
 endif()
 reliability_test(test_full_disk test_full_disk.cpp)
 reliability_test(test_bad_files test_bad_files.cpp bad_files.cpp)
+# Which file commands the binary has is known here, from its sources: the test takes every
+# one built in (and fails if --help does not list it), never guessing from the help layout.
+foreach(cmd fit render)
+  if("cmd_${cmd}.cpp" IN_LIST reliability_cli_sources)
+    string(TOUPPER ${cmd} CMD)
+    target_compile_definitions(test_bad_files PRIVATE GRANULAR_CLI_HAS_${CMD}=1)
+  endif()
+endforeach()
 reliability_test(test_determinism test_determinism.cpp)
 reliability_test(test_resume_at_end test_resume_at_end.cpp)
 

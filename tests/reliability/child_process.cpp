@@ -28,6 +28,16 @@ Child::Child(const std::vector<std::string>& argv, const ChildOptions& o) : own_
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
+  // The child's environment, built before fork (after it only async-signal-safe calls).
+  std::vector<std::string> env_strings;
+  for (char** e = environ; *e; ++e) {
+    const std::string kv = *e;
+    if (!o.env.count(kv.substr(0, kv.find('=')))) env_strings.push_back(kv);
+  }
+  for (const auto& [k, v] : o.env) env_strings.push_back(k + "=" + v);
+  std::vector<char*> envp;
+  for (auto& kv : env_strings) envp.push_back(kv.data());
+  envp.push_back(nullptr);
   pid_ = ::fork();
   if (pid_ < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
   if (pid_ == 0) {
@@ -50,7 +60,7 @@ Child::Child(const std::vector<std::string>& argv, const ChildOptions& o) : own_
     if (o.run_as_uid) {
       if (::setgid(*o.run_as_uid) != 0 || ::setuid(*o.run_as_uid) != 0) ::_exit(125);
     }
-    ::execv(args[0], args.data());
+    ::execve(args[0], args.data(), envp.data());
     ::_exit(127);
   }
   if (o.own_process_group) ::setpgid(pid_, pid_);  // both sides, so there is no race

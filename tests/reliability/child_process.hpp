@@ -5,6 +5,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@ struct ChildOptions {
   std::optional<long long> file_size_limit;  // RLIMIT_FSIZE in bytes (like `ulimit -f`)
   bool own_process_group = true;           // so a kill can take the whole job (sweep + runs)
   std::optional<unsigned> run_as_uid;      // drop root to this user (read-only paths bind root too)
+  std::map<std::string, std::string> env;  // set in the child before exec (e.g. the hold shim's)
 };
 
 struct ChildResult {

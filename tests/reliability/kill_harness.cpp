@@ -3,8 +3,10 @@
 #include <signal.h>
 
 #include <cstdlib>
+#include <iostream>
 #include <stdexcept>
-#include <thread>
+
+#include "hold.hpp"
 
 namespace granular::reliability {
 
@@ -13,35 +15,67 @@ std::uint64_t kill_seed(std::uint64_t fallback) {
   return fallback;
 }
 
+long count_commits(const std::vector<std::string>& argv, ChildOptions options, const std::filesystem::path& hold_dir) {
+  const Hold hold(hold_dir);
+  hold.arm(options, 0);
+  const ChildResult r = run_child(argv, options);
+  if (!r.exited || r.status != 0) throw std::runtime_error("the uninterrupted run failed: " + r.describe());
+  if (!wait_all_children()) throw std::runtime_error("processes of the uninterrupted run still run after 60 s");
+  return hold.count("commit");
+}
+
+namespace {
+
+// One start killed at `commit` (0: at once); nullopt if it ended by itself first.
+std::optional<ChildResult> start_and_kill(const KillPlan& plan, long commit, bool before_rename, bool whole_group,
+                                          std::optional<ChildResult>& finished) {
+  const Hold hold(plan.hold_dir);
+  ChildOptions o = plan.options;
+  hold.arm(o, commit, before_rename ? "precommit" : "commit");
+  Child child(plan.argv, o);
+  if (commit > 0 && !hold.wait_held(child, 1, plan.timeout)) {
+    finished = child.wait();
+    if (!wait_all_children()) throw std::runtime_error("processes of the finished job still run after 60 s");
+    return std::nullopt;
+  }
+  child.signal(SIGKILL, whole_group);
+  const ChildResult r = child.wait();
+  // A run that outlived its coordinator (parent-only kill) got SIGTERM: let it checkpoint.
+  hold.release();
+  if (!child.wait_group() || !wait_all_children()) throw std::runtime_error("processes of the killed job still run after 60 s");
+  return r;
+}
+
+}  // namespace
+
 std::vector<KillEvent> run_kill_chain(const KillPlan& plan, const std::function<void(int)>& after_kill,
                                       const std::function<void()>& after_finish) {
+  if (plan.commits <= 0) throw std::logic_error("KillPlan.commits: count the uninterrupted run's commits first");
   std::mt19937_64 rng(plan.seed);
-  std::uniform_int_distribution<long> moment(0, std::max<long>(1, plan.span.count() - 1));
+  std::uniform_int_distribution<long> commit(0, plan.commits);
+  std::bernoulli_distribution before_rename(0.5);
   std::vector<KillEvent> events;
   int kills = 0;
   // A chain that never gets killed would loop forever; the cap is generous.
   for (int start = 0; kills < plan.kills && start < 20 * plan.kills; ++start) {
-    const std::chrono::milliseconds at(moment(rng));
-    Child child(plan.argv, plan.options);
-    const auto deadline = std::chrono::steady_clock::now() + at;
+    const long at = commit(rng);
+    const bool before = before_rename(rng);
     std::optional<ChildResult> done;
-    while (std::chrono::steady_clock::now() < deadline && !(done = child.poll()))
-      std::this_thread::sleep_for(std::chrono::microseconds(500));
-    if (done) {
-      events.push_back({at, false, *done});
+    const auto killed = start_and_kill(plan, at, before, !(plan.alternate_parent_only && kills % 2 == 1), done);
+    if (!killed) {
+      events.push_back({at, before, false, *done});
       if (!done->exited || done->status != 0)
         throw std::runtime_error("the command failed on its own: " + done->describe());
       after_finish();
       continue;
     }
-    child.signal(SIGKILL, !(plan.alternate_parent_only && kills % 2 == 1));
-    events.push_back({at, true, child.wait()});
-    if (!child.wait_group()) throw std::runtime_error("processes of the killed job still run after 30 s");
+    events.push_back({at, before, true, *killed});
     after_kill(kills++);
   }
   // Run the last chain to its end.
   const ChildResult last = run_child(plan.argv, plan.options, plan.timeout);
-  events.push_back({std::chrono::milliseconds(-1), false, last});
+  if (!wait_all_children()) throw std::runtime_error("processes of the final resume still run after 60 s");
+  events.push_back({-1, false, false, last});
   if (!last.exited || last.status != 0) throw std::runtime_error("the final resume failed: " + last.describe());
   after_finish();
   return events;

@@ -1,9 +1,12 @@
-// The kill harness: starts a command, SIGKILLs its whole process group at a seeded random
-// moment, checks what is on disk, starts it again (it resumes), and so on; when a chain of
-// restarts reaches the end, the result must equal the uninterrupted run bit for bit.
+// The kill harness: starts a command, SIGKILLs it at a seeded kill point, checks what is on
+// disk, starts it again (it resumes), and so on; when a chain of restarts reaches the end,
+// the result must equal the uninterrupted run bit for bit. A kill point is a count of
+// commits (the hold shim stops the process there until the kill), so a failure replays from
+// GRANULAR_KILL_SEED alone, on any machine at any load.
 #pragma once
 #include <chrono>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <random>
 #include <string>
@@ -13,14 +16,19 @@
 
 namespace granular::reliability {
 
-// The seed of the kill moments: GRANULAR_KILL_SEED if set (to replay a CI failure), else
+// The seed of the kill points: GRANULAR_KILL_SEED if set (to replay a CI failure), else
 // `fallback`. Printed by the tests.
 std::uint64_t kill_seed(std::uint64_t fallback);
+
+// Runs `argv` to its end under a counting hold shim and returns its commits (over all its
+// processes); the kill points are drawn from [0, that].
+long count_commits(const std::vector<std::string>& argv, ChildOptions options, const std::filesystem::path& hold_dir);
 
 struct KillPlan {
   std::vector<std::string> argv;      // the command (run or sweep), resumable by re-running
   ChildOptions options;
-  std::chrono::milliseconds span;     // kill moments are uniform in [0, span)
+  long commits = 0;                   // commits of an uninterrupted run (count_commits)
+  std::filesystem::path hold_dir;     // scratch folder of the hold shim
   int kills = 20;                     // kill points to reach
   // Every other kill hits only the parent process (a sweep's runs then get SIGTERM from
   // the kernel and checkpoint); the others take the whole process group, like a job kill.
@@ -30,8 +38,9 @@ struct KillPlan {
 };
 
 struct KillEvent {
-  std::chrono::milliseconds at;
-  bool killed;  // false: the command finished before the moment came
+  long commit;         // killed at this commit of the start (0: at once, -1: the final run)
+  bool before_rename;  // held with PATH.tmp complete, before it replaced PATH
+  bool killed;         // false: the command finished before the commit came
   ChildResult result;
 };
 

@@ -188,10 +188,18 @@ Cli run_cli(const std::vector<std::string>& argv, const fs::path& log) {
   c.log = read_text(o.log);
   return c;
 }
-bool has_subcommand(const std::string& name) {
+// Whether --help lists the subcommand: only a check that a command built in is offered.
+bool help_lists(const std::string& name) {
   const Cli c = run_cli({GRANULAR_EXE, "--help"}, fs::path(RELIABILITY_WORK_DIR) / "help.log");
-  return c.log.find("\n  " + name + " ") != std::string::npos;
+  return c.log.find(name) != std::string::npos;
 }
+
+#ifndef GRANULAR_CLI_HAS_FIT
+#define GRANULAR_CLI_HAS_FIT 0
+#endif
+#ifndef GRANULAR_CLI_HAS_RENDER
+#define GRANULAR_CLI_HAS_RENDER 0
+#endif
 
 // The variants given to each command: every foreign, version and value variant (few, and
 // each a different failure), and a seeded sample of the large kinds (truncated, corrupted,
@@ -235,16 +243,21 @@ TEST_F(BadFiles, CommandsGiveClearErrorsNeverCrash) {
          return std::vector<std::string>{GRANULAR_EXE, "run", config, "--set", "system.initial=" + f,
                                          "--set", "protocol.steps=20", "-o", (out / "run.h5").string(), "--overwrite", "--quiet"};
        }}};
-  if (has_subcommand("fit"))
+  // The build says which commands the binary has (tests/reliability/CMakeLists.txt).
+  if (GRANULAR_CLI_HAS_FIT) {
+    EXPECT_TRUE(help_lists("fit")) << "granular is built with `fit` but --help does not offer it";
     commands.push_back({"fit", [&](const std::string& f) {
                           return std::vector<std::string>{GRANULAR_EXE, "fit", f, "-o", (out / "fit").string()};
                         }, {"/particles/", "/checkpoint"}});
-  if (has_subcommand("render"))
+  }
+  if (GRANULAR_CLI_HAS_RENDER) {
+    EXPECT_TRUE(help_lists("render")) << "granular is built with `render` but --help does not offer it";
     commands.push_back({"render", [&](const std::string& f) {
                           // The smallest picture that holds the box and its labels.
                           return std::vector<std::string>{GRANULAR_EXE, "render", f, "-o", (out / "frame.png").string(),
                                                           "--width", "128", "--height", "128"};
                         }, {"/checkpoint"}});
+  }
   const std::vector<BadFile> sample = cli_sample(bad, 3, 20261216);
   std::cout << "commands tried:";
   for (const auto& c : commands) std::cout << " '" << c.name << "'";

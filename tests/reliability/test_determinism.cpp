@@ -1,6 +1,7 @@
 // Determinism (issue: reliability): the same config, seed and thread count give bit-identical
 // output files, provenance time stamp and measured speed aside; different thread counts
-// change only the order of the force sums, so a short run agrees to round-off.
+// may change only the order of the force sums, so a short run agrees to round-off (or bit
+// for bit: a deterministic reduction passes too; that the work is split is test_sim_threads').
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -105,8 +106,5 @@ TEST(ThreadCounts, AgreeWithinRoundOffOverAShortRun) {
       for (double v : s1.value) scale = std::max(scale, std::fabs(v));
       EXPECT_LT(max_relative(st.value, s1.value, scale), 1e-8) << name;
     }
-    // Summing in another order is not bit-identical in general; if it were for every
-    // number, the threaded loop would not be splitting the work at all.
-    EXPECT_NE(ft.velocity, f1.velocity) << "expected round-off differences between thread counts";
   }
 }

@@ -16,6 +16,7 @@
 #include "child_process.hpp"
 #include "file_compare.hpp"
 #include "h5md.hpp"
+#include "hold.hpp"
 
 using namespace granular::reliability;
 namespace fs = std::filesystem;
@@ -57,17 +58,28 @@ class FullDisk : public ::testing::Test {
   std::vector<std::string> args(const std::string& out) const {
     return {GRANULAR_EXE, "run", config, "-o", out, "--threads", "1", "--quiet"};
   }
-  // A run stopped by SIGTERM after its first commits: a resumable file with a checkpoint.
+  // A run stopped by SIGTERM at its second commit (step 100 of 1500; held there by the hold
+  // shim until its handler ran): a resumable file with a checkpoint, on any machine.
   void make_resumable(const std::string& out) {
+    const Hold hold(dir / "hold");
     ChildOptions o;
     o.log = (dir / "stop.log").string();
-    Child c(args(out), o);
-    while (!fs::exists(out) && !c.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    c.signal(SIGTERM);
-    const auto r = c.wait_for(std::chrono::seconds(60));
+    hold.arm(o, 2);
+    ChildResult r;
+    bool handled = false;
+    {
+      Child c(args(out), o);
+      ASSERT_TRUE(hold.wait_held(c)) << "the run ended before its second commit\n" << read_text(o.log);
+      c.signal(SIGTERM);
+      handled = hold.wait_signalled(hold.held().front());
+      hold.release();
+      r = c.wait_for(std::chrono::seconds(60));
+    }
+    ASSERT_TRUE(handled) << "the held run never handled SIGTERM";
     ASSERT_TRUE(r.exited && r.status == 3) << r.describe() << "\n" << read_text(o.log);
     granular::h5md::Reader rd(out);
     ASSERT_TRUE(rd.has_checkpoint());
+    ASSERT_EQ(rd.attrs("summary").count("completed"), 0u);
   }
   // Runs the resume under `o`, expects a clear failure and the file untouched.
   void expect_clean_failure(const std::string& out, ChildOptions o, const std::vector<std::string>& reasons) {

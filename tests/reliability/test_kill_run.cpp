@@ -3,6 +3,7 @@
 // must end bit for bit like the uninterrupted one. SIGTERM/SIGINT: checkpoint and exit 3.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include "committed_prefix.hpp"
 #include "file_compare.hpp"
 #include "h5md.hpp"
+#include "hold.hpp"
 #include "kill_harness.hpp"
 
 using namespace granular::reliability;
@@ -57,19 +59,20 @@ struct RunFixture {
 
 TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
   RunFixture f("kill_run");
-  const auto t0 = std::chrono::steady_clock::now();
-  const ChildResult ref = run_child(f.run_args(f.reference));
-  const auto span = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
-  ASSERT_TRUE(ref.exited && ref.status == 0) << ref.describe();
+  // The reference counts its commits: the kill points are drawn among them.
+  const long commits = count_commits(f.run_args(f.reference), {}, f.dir / "hold");
+  ASSERT_GT(commits, 10) << "the run commits every checkpoint_interval steps";
 
   const std::string out = (f.dir / "killed.h5").string();
   KillPlan plan;
   plan.argv = f.run_args(out);
   plan.options.log = (f.dir / "killed.log").string();
-  plan.span = span + std::chrono::milliseconds(20);
+  plan.commits = commits;
+  plan.hold_dir = f.dir / "hold";
   plan.kills = 14;
   plan.seed = kill_seed(20261213);
-  std::cout << "kill seed " << plan.seed << ", uninterrupted run " << span.count() << " ms\n";
+  std::cout << "kill seed " << plan.seed << " (GRANULAR_KILL_SEED replays it), " << commits
+            << " commits in the uninterrupted run\n";
 
   std::int64_t last_step = -1;
   int chains = 0, files_checked = 0, empty = 0;
@@ -95,7 +98,12 @@ TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
   };
   const auto events = run_kill_chain(plan, after_kill, after_finish);
   int kills = 0;
-  for (const auto& e : events) kills += e.killed;
+  for (const auto& e : events) {
+    kills += e.killed;
+    if (e.commit < 0) continue;  // the final resume
+    std::cout << (e.killed ? "killed at commit " : "ran to its end before commit ") << e.commit
+              << (e.before_rename ? " (before its rename)\n" : "\n");
+  }
   std::cout << kills << " kill points, " << files_checked << " files checked, " << empty
             << " kills before the first commit, " << chains << " chains resumed to the end\n";
   EXPECT_GE(kills, plan.kills);
@@ -105,7 +113,8 @@ TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
 
 // SIGTERM, SIGINT and SIGHUP (a closed terminal) finish the current step, write a checkpoint
 // and exit with status 3; the run resumes from exactly that step and ends like the
-// uninterrupted run.
+// uninterrupted run. The run is held at its third commit (step 200 of 4000) until its stop
+// handler has run, so the signal lands mid-run on any machine.
 class StopSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
@@ -113,30 +122,43 @@ TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
   RunFixture f(std::string("stop_") + (sig == SIGTERM ? "term" : sig == SIGINT ? "int" : "hup"));
   ASSERT_EQ(run_child(f.run_args(f.reference)).status, 0);
   const std::string out = (f.dir / "stopped.h5").string();
+  const Hold hold(f.dir / "hold");
+  ChildOptions o;
+  o.log = (f.dir / "stopped.log").string();
+  hold.arm(o, 3);
   ChildResult r;
-  Committed c;
-  // Signal once the first commit exists, so the stop lands mid-run.
   {
-    Child child(f.run_args(out), {});
-    while (!fs::exists(out) && !child.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::vector<std::string> loud = f.run_args(out);
+    loud.pop_back();  // without --quiet: the stop message is checked
+    Child child(loud, o);
+    ASSERT_TRUE(hold.wait_held(child)) << "the run ended before its third commit: " << read_text(o.log);
     child.signal(sig);
+    const bool handled = hold.wait_signalled(hold.held().front());
+    hold.release();
     r = child.wait_for(std::chrono::seconds(60));
+    ASSERT_TRUE(handled) << "the held run never handled the signal";
   }
-  c = expect_committed_prefix(out, f.reference);
-  if (c.completed) GTEST_SKIP() << "the run finished before the signal arrived";
+  const Committed c = expect_committed_prefix(out, f.reference);
+  EXPECT_FALSE(c.completed) << "the stop must end the run before its last step";
   EXPECT_TRUE(r.exited) << r.describe();
   EXPECT_EQ(r.status, 3) << r.describe();
-  // The checkpoint is at the step the run stopped, not at the last interval commit: in
-  // general not a multiple of checkpoint_interval, and the run continues from it.
-  EXPECT_GT(c.step, 0);
+  // The flag is read at the end of the step being committed (RunDriver::end_of_step): the
+  // stop checkpoint is at step 200, and the message names it.
+  EXPECT_EQ(c.step, 200);
+  EXPECT_NE(read_text(o.log).find("stopped by signal at step 200; checkpoint written"), std::string::npos)
+      << read_text(o.log);
   const ChildResult resumed = run_child(f.run_args(out));
   EXPECT_EQ(resumed.status, 0) << resumed.describe();
   const auto diffs = compare_files(f.reference, out, call_attributes());
   EXPECT_TRUE(diffs.empty()) << diffs.size() << " differences, first: " << (diffs.empty() ? "" : diffs.front());
-  // A completed run is skipped: the file is not touched.
-  const auto before = fs::last_write_time(out);
+  // A completed run is skipped: the file is not replaced (same inode: every commit renames a
+  // new file over it) and not changed.
+  const auto inode = [&] { struct stat st {}; ::stat(out.c_str(), &st); return st.st_ino; };
+  const auto ino_before = inode();
+  const std::string bytes_before = read_text(out);
   EXPECT_EQ(run_child(f.run_args(out)).status, 0);
-  EXPECT_EQ(fs::last_write_time(out), before);
+  EXPECT_EQ(inode(), ino_before);
+  EXPECT_EQ(read_text(out), bytes_before);
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, StopSignal, ::testing::Values(SIGTERM, SIGINT, SIGHUP),

@@ -63,21 +63,24 @@ TEST(KillSafety, SweepKilledAtSeededRandomMomentsResumesBitForBit) {
   };
   ChildOptions quiet;
   quiet.log = (dir / "sweep.log").string();
-  const auto t0 = std::chrono::steady_clock::now();
-  const ChildResult r = run_child(args(ref), quiet);
-  const auto span = std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now() - t0);
-  ASSERT_TRUE(r.exited && r.status == 0) << r.describe() << "\n" << read_text(quiet.log);
+  // The reference counts the commits of both runs: the kill points are drawn among them.
+  const long commits = count_commits(args(ref), quiet, dir / "hold");
   const auto names = h5_files(ref);
-  ASSERT_EQ(names.size(), 2u) << "one file per run of the plan";
+  ASSERT_EQ(names.size(), 2u) << "one file per run of the plan\n" << read_text(quiet.log);
+  ASSERT_GT(commits, 10);
 
   KillPlan kp;
   kp.argv = args(out);
   kp.options = quiet;
-  kp.span = span + std::chrono::milliseconds(20);
+  kp.commits = commits;
+  kp.hold_dir = dir / "hold";
   kp.kills = 8;
   kp.alternate_parent_only = true;
   kp.seed = kill_seed(20261214);
-  std::cout << "kill seed " << kp.seed << ", uninterrupted sweep " << span.count() << " ms\n";
+  // With --jobs 2 the k-th commit is the two runs' k-th together; how far the other run has
+  // got then is the scheduler's, the checks below hold for any.
+  std::cout << "kill seed " << kp.seed << " (GRANULAR_KILL_SEED replays it), " << commits
+            << " commits in the uninterrupted sweep\n";
   std::map<std::string, std::int64_t> last;
   int files_checked = 0, chains = 0, rates_seen = 0;
   auto after_kill = [&](int) {
@@ -106,7 +109,12 @@ TEST(KillSafety, SweepKilledAtSeededRandomMomentsResumesBitForBit) {
   };
   const auto events = run_kill_chain(kp, after_kill, after_finish);
   int kills = 0;
-  for (const auto& e : events) kills += e.killed;
+  for (const auto& e : events) {
+    kills += e.killed;
+    if (e.commit < 0) continue;  // the final resume
+    std::cout << (e.killed ? "killed at commit " : "ran to its end before commit ") << e.commit
+              << (e.before_rename ? " (before its rename)\n" : "\n");
+  }
   std::cout << kills << " kill points, " << files_checked << " run files checked (" << rates_seen
             << " per-rate rows), " << chains << " chains resumed to the end\n";
   EXPECT_GE(kills, kp.kills);

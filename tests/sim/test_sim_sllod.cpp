@@ -1,6 +1,7 @@
 // SLLOD with Lees-Edwards boundaries (paper Eqs. 3-4, MODEL.md section 3): a dilute
-// frictionless gas keeps a zero mean peculiar velocity in every y-slab (the lab profile is
-// the imposed shear_rate * y), and a dense packing under positive shear has S > 0, P > 0.
+// frictionless gas keeps a zero mean peculiar velocity in every y-slab, and its lab-frame
+// profile, measured from the particles' displacements, is the imposed shear_rate * y; a
+// dense packing under positive shear has S > 0, P > 0.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -30,19 +31,31 @@ TEST(Sllod, DiluteGasDevelopsNoSpuriousVelocityProfile) {
   const double muy = std::accumulate(p.uy.begin(), p.uy.end(), 0.0) / double(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) p.ux[i] -= mux, p.uy[i] -= muy;
 
-  const double rate = 0.01, L = sim.box().length;
+  const double rate = 0.01, L = sim.box().length, dt = sp.dt;
   constexpr int kSlabs = 8;
-  std::vector<double> peculiar(kSlabs, 0.0), lab(kSlabs, 0.0), count(kSlabs, 0.0);
+  std::vector<double> peculiar(kSlabs, 0.0), lab(kSlabs, 0.0), count(kSlabs, 0.0), moved(kSlabs, 0.0);
+  std::vector<double> x0(p.size()), y0(p.size());  // by id: the memory order changes at rebuilds
   std::int64_t collisions = 0;
   for (int s = 0; s < 2000; ++s) {  // strain 1
+    const bool sample = s % 10 == 0;
+    if (sample)
+      for (std::size_t i = 0; i < p.size(); ++i) x0[p.id[i]] = p.x[i], y0[p.id[i]] = p.y[i];
     sim.sllod_step(rate, true);
     collisions += sim.last_sums().contacts;
-    if (s % 10 != 0) continue;
+    if (!sample) continue;
     for (std::size_t i = 0; i < p.size(); ++i) {
       const int k = std::min(kSlabs - 1, static_cast<int>(p.y[i] / L * kSlabs));
       peculiar[k] += p.ux[i];
-      lab[k] += p.ux[i] + rate * p.y[i];
       count[k] += 1;
+      // The lab velocity from the displacement of this step (dx/dt = u_x + rate y, Eq. 3),
+      // not from u_x: particles that crossed the y boundary (x shifted by the Lees-Edwards
+      // offset) are left out; x is periodic.
+      const auto j = static_cast<std::size_t>(p.id[i]);
+      if (std::fabs(p.y[i] - y0[j]) > 0.5 * L) continue;
+      const double dx = std::remainder(p.x[i] - x0[j], L);
+      const int k0 = std::min(kSlabs - 1, static_cast<int>(y0[j] / L * kSlabs));
+      lab[k0] += dx / dt;
+      moved[k0] += 1;
     }
   }
   EXPECT_GT(collisions, 0);  // a few collisions happen
@@ -52,13 +65,14 @@ TEST(Sllod, DiluteGasDevelopsNoSpuriousVelocityProfile) {
   // Per slab: mean peculiar velocity ~ 0 on the scale of the profile step rate L / slabs.
   double sy = 0, sv = 0, syy = 0, syv = 0;
   for (int k = 0; k < kSlabs; ++k) {
-    const double u = peculiar[k] / count[k], v = lab[k] / count[k], y = (k + 0.5) * L / kSlabs;
+    const double u = peculiar[k] / count[k], v = lab[k] / moved[k], y = (k + 0.5) * L / kSlabs;
     EXPECT_LT(std::abs(u), 0.1 * rate * L / kSlabs) << "slab " << k;
     sy += y, sv += v, syy += y * y, syv += y * v;
   }
-  // The lab-frame profile is the imposed one: slope rate, through rate * y.
+  // The lab-frame profile is the imposed one: slope rate, through rate * y (zero at y = 0).
   const double slope = (kSlabs * syv - sy * sv) / (kSlabs * syy - sy * sy);
   EXPECT_NEAR(slope, rate, 0.03 * rate);
+  EXPECT_NEAR((sv - slope * sy) / kSlabs, 0.0, 0.03 * rate * L);
 }
 
 TEST(Sllod, DenseShearGivesPositiveShearStressAndPressure) {
