@@ -113,8 +113,10 @@ TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
 
 // SIGTERM, SIGINT and SIGHUP (a closed terminal) finish the current step, write a checkpoint
 // and exit with status 3; the run resumes from exactly that step and ends like the
-// uninterrupted run. The run is held at its third commit (step 200 of 4000) until its stop
-// handler has run, so the signal lands mid-run on any machine.
+// uninterrupted run. The run is held at its first commit (step 0, before any step) until its
+// stop handler has run, so the signal lands mid-run on any machine; the run stops at the end
+// of its first stretch (step 20, a series row), where no interval commit falls: the
+// checkpoint there is the stop's own.
 class StopSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
@@ -125,13 +127,13 @@ TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
   const Hold hold(f.dir / "hold");
   ChildOptions o;
   o.log = (f.dir / "stopped.log").string();
-  hold.arm(o, 3);
+  hold.arm(o, 1);
   ChildResult r;
   {
     std::vector<std::string> loud = f.run_args(out);
     loud.pop_back();  // without --quiet: the stop message is checked
     Child child(loud, o);
-    ASSERT_TRUE(hold.wait_held(child)) << "the run ended before its third commit: " << read_text(o.log);
+    ASSERT_TRUE(hold.wait_held(child)) << "the run ended before its first commit: " << read_text(o.log);
     child.signal(sig);
     const bool handled = hold.wait_signalled(hold.held().front());
     hold.release();
@@ -142,10 +144,11 @@ TEST_P(StopSignal, WritesCheckpointExitsThreeAndResumesBitForBit) {
   EXPECT_FALSE(c.completed) << "the stop must end the run before its last step";
   EXPECT_TRUE(r.exited) << r.describe();
   EXPECT_EQ(r.status, 3) << r.describe();
-  // The flag is read at the end of the step being committed (RunDriver::end_of_step): the
-  // stop checkpoint is at step 200, and the message names it.
-  EXPECT_EQ(c.step, 200);
-  EXPECT_NE(read_text(o.log).find("stopped by signal at step 200; checkpoint written"), std::string::npos)
+  // The flag is read after each stretch of steps (RunDriver::end_of_step), the first ending at
+  // the first series row, step 20 (checkpoint_interval 100): the stop's checkpoint is there,
+  // and the message names it.
+  EXPECT_EQ(c.step, 20);
+  EXPECT_NE(read_text(o.log).find("stopped by signal at step 20; checkpoint written"), std::string::npos)
       << read_text(o.log);
   const ChildResult resumed = run_child(f.run_args(out));
   EXPECT_EQ(resumed.status, 0) << resumed.describe();
