@@ -90,18 +90,21 @@ series_interval = 1
   ASSERT_EQ(rate.value.size(), 401u);
   ASSERT_EQ(S.step, rate.step);
   double moved = 0, worst = 0;
-  std::size_t checked = 0;
+  std::size_t checked = 0, broken = 0;
+  std::string first;
   for (std::size_t k = 1; k + 1 < rate.value.size(); ++k) {
     ASSERT_EQ(rate.step[k + 1], rate.step[k] + 1);
     const double increment = dt * (S0 - S.value[k]) / Q;
     const double residual = rate.value[k + 1] - (rate.value[k] + increment);
     worst = std::max(worst, std::fabs(residual) / std::fabs(increment));
-    EXPECT_LE(std::fabs(residual), 1e-9 * std::fabs(increment) + 1e-15 * std::fabs(rate.value[k]))
-        << "step " << rate.step[k] << ": rate " << rate.value[k] << " -> " << rate.value[k + 1] << ", law says "
-        << rate.value[k] + increment;
+    if (std::fabs(residual) > 1e-9 * std::fabs(increment) + 1e-15 * std::fabs(rate.value[k]) && broken++ == 0)
+      first = "step " + std::to_string(rate.step[k]) + ": rate " + std::to_string(rate.value[k]) + " -> " +
+              std::to_string(rate.value[k + 1]) + ", residual " + std::to_string(residual) + " for an increment " +
+              std::to_string(increment);
     moved += std::fabs(increment);
     ++checked;
   }
+  EXPECT_EQ(broken, 0u) << "steps off the law, first: " << first;
   std::printf("%zu steps checked, worst residual %.2g of the increment\n", checked, worst);
   EXPECT_GT(moved, 1e-3 * 1e-3) << "the stress must differ from S0 so that the law is tested";
 }

@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <random>
+#include <regex>
 
 #include "bad_files.hpp"
 #include "child_process.hpp"
@@ -188,10 +189,11 @@ Cli run_cli(const std::vector<std::string>& argv, const fs::path& log) {
   c.log = read_text(o.log);
   return c;
 }
-// Whether --help lists the subcommand: only a check that a command built in is offered.
+// Whether --help lists the subcommand (a line starting with its name): only a check that a
+// command built in is offered; a changed layout fails here instead of dropping the command.
 bool help_lists(const std::string& name) {
   const Cli c = run_cli({GRANULAR_EXE, "--help"}, fs::path(RELIABILITY_WORK_DIR) / "help.log");
-  return c.log.find(name) != std::string::npos;
+  return std::regex_search(c.log, std::regex("(^|\n)[ \t]+" + name + "[ \t]"));
 }
 
 #ifndef GRANULAR_CLI_HAS_FIT
