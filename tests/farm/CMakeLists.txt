@@ -18,6 +18,11 @@ target_compile_definitions(farm_sweep_tests PRIVATE
   FARM_TEST_DIR="${CMAKE_CURRENT_BINARY_DIR}" FARM_GRANULAR_EXE="$<TARGET_FILE:${farm_exe}>"
   FARM_MPIRUN="$<$<BOOL:${GRANULAR_FARM_HAVE_MPI}>:${FARM_MPIRUN}>"
   FARM_HOLD_SHIM="$<TARGET_FILE:granular_hold>")
-# The hold shim of tests/reliability holds a run at a commit the test chose (docs/RELIABILITY.md).
+# The hold shim of tests/reliability holds a run at a commit the test chose (docs/RELIABILITY.md);
+# built here when that part is skipped.
+if("reliability" IN_LIST GRANULAR_SKIP_PARTS)
+  add_library(granular_hold MODULE ${CMAKE_CURRENT_SOURCE_DIR}/../reliability/hold_shim.c)
+  target_link_libraries(granular_hold PRIVATE ${CMAKE_DL_LIBS})
+endif()
 add_dependencies(farm_sweep_tests granular_hold)
 gtest_discover_tests(farm_sweep_tests PROPERTIES LABELS "farm" DISCOVERY_TIMEOUT 30)

@@ -39,6 +39,9 @@ std::optional<ChildResult> start_and_kill(const KillPlan& plan, long commit, boo
     return std::nullopt;
   }
   child.signal(SIGKILL, whole_group);
+  // A job kill takes the held run too: a sweep's runs are in process groups of their own.
+  if (whole_group)
+    for (const pid_t pid : hold.held()) ::kill(pid, SIGKILL);
   const ChildResult r = child.wait();
   // A run that outlived its coordinator (parent-only kill) got SIGTERM: let it checkpoint.
   hold.release();

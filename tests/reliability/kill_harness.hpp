@@ -31,7 +31,8 @@ struct KillPlan {
   std::filesystem::path hold_dir;     // scratch folder of the hold shim
   int kills = 20;                     // kill points to reach
   // Every other kill hits only the parent process (a sweep's runs then get SIGTERM from
-  // the kernel and checkpoint); the others take the whole process group, like a job kill.
+  // the kernel and checkpoint); the others take the whole process group and the held
+  // process (a sweep's run, in a group of its own), like a job kill.
   bool alternate_parent_only = false;
   std::uint64_t seed = 1;
   std::chrono::milliseconds timeout = std::chrono::minutes(2);  // per start
