@@ -72,7 +72,12 @@ bool RunDriver::prepare() {
       throw std::runtime_error(out + ": exists and was written with a different config "
                                "(use another -o, or --overwrite to replace it)");
     auto summary = r->attrs("summary");
-    if (summary.count("completed") && summary.at("completed") == 1.0) return false;
+    if (summary.count("completed") && summary.at("completed") == 1.0) {
+      // A kill after the last commit leaves the spare beside the finished file (docs/FORMAT.md).
+      std::error_code ec;
+      fs::remove(out + ".tmp", ec);
+      return false;
+    }
     if (!r->has_checkpoint()) throw std::runtime_error(out + ": /checkpoint missing, cannot resume (use --overwrite)");
     sim_ = std::make_unique<Simulation>(restore_checkpoint(r->checkpoint(), config_, r->box_length(), protocol_state));
     sim_->params().threads = options_.threads;

@@ -1,6 +1,7 @@
 // LD_PRELOAD shim of the reliability tests (docs/RELIABILITY.md): holds a `granular` process
-// at the n-th commit of an output file - the rename of PATH.tmp over PATH in Writer::commit
-// (sim/io/h5md.cpp) - until the test releases it. A kill or a stop signal then lands at a
+// at the n-th commit of an output file - the rename of PATH.tmp over PATH, or its exchange
+// with PATH by renameat2(RENAME_EXCHANGE), in Writer::commit (sim/io/h5md.cpp) - until the
+// test releases it. A kill or a stop signal then lands at a
 // moment the test chose (replayable from a seed), never at one the simulator's speed chose.
 // Inert unless GRANULAR_HOLD_DIR is set; it only counts when GRANULAR_HOLD_AT is 0 or unset.
 //   GRANULAR_HOLD_DIR    folder of the counters and markers (the test's)
@@ -104,6 +105,18 @@ int rename(const char* from, const char* to) {
   if (!real) real = (int (*)(const char*, const char*))dlsym(RTLD_NEXT, "rename");
   on_commit(to, "precommit");
   const int rc = real(from, to);
+  const int saved = errno;
+  if (rc == 0) on_commit(to, "commit");
+  errno = saved;
+  return rc;
+}
+
+// The commits after a file's first exchange the spare with PATH (docs/FORMAT.md, "Commits").
+int renameat2(int from_dir, const char* from, int to_dir, const char* to, unsigned int flags) {
+  static int (*real)(int, const char*, int, const char*, unsigned int);
+  if (!real) real = (int (*)(int, const char*, int, const char*, unsigned int))dlsym(RTLD_NEXT, "renameat2");
+  on_commit(to, "precommit");
+  const int rc = real(from_dir, from, to_dir, to, flags);
   const int saved = errno;
   if (rc == 0) on_commit(to, "commit");
   errno = saved;

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "child_process.hpp"
+#include "committed_prefix.hpp"
 #include "file_compare.hpp"
 #include "h5md.hpp"
 #include "hold.hpp"
@@ -81,9 +82,13 @@ class FullDisk : public ::testing::Test {
     ASSERT_TRUE(rd.has_checkpoint());
     ASSERT_EQ(rd.attrs("summary").count("completed"), 0u);
   }
-  // Runs the resume under `o`, expects a clear failure and the file untouched.
-  void expect_clean_failure(const std::string& out, ChildOptions o, const std::vector<std::string>& reasons) {
+  // Runs the resume under `o`, expects a clear failure and the file untouched (or, where
+  // commits may still succeed before the limit is hit, `may_advance`: a committed prefix of
+  // the uninterrupted run, no older than before).
+  void expect_clean_failure(const std::string& out, ChildOptions o, const std::vector<std::string>& reasons,
+                            bool may_advance = false) {
     const std::string before = bytes_of(out);
+    const std::int64_t step_before = granular::reliability::expect_committed_prefix(out, reference).step;
     o.log = (dir / "failure.log").string();
     fs::remove(o.log);
     const ChildResult r = run_child(args(out), o);
@@ -95,7 +100,10 @@ class FullDisk : public ::testing::Test {
     bool reason = false;
     for (const auto& s : reasons) reason = reason || log.find(s) != std::string::npos;
     EXPECT_TRUE(reason) << "the message must say why: " << log;
-    EXPECT_EQ(bytes_of(out), before) << "the previous commit must stay intact";
+    if (may_advance)
+      EXPECT_GE(granular::reliability::expect_committed_prefix(out, reference).step, step_before);
+    else
+      EXPECT_EQ(bytes_of(out), before) << "the previous commit must stay intact";
     EXPECT_FALSE(fs::exists(out + ".tmp")) << "a failed commit must not leave its temporary file";
     granular::h5md::Reader rd(out);  // still opens, checkpoint and all
     EXPECT_TRUE(rd.has_checkpoint());
@@ -120,13 +128,15 @@ TEST_F(FullDisk, FileSizeLimitBelowFileSizeStopsCleanly) {
   expect_resumes_exactly(out);
 }
 
-// A limit just above the file's size: the copy succeeds, the appended frames do not fit.
+// A limit just above the file's size: the first commit after the resume (a whole copy plus
+// one checkpoint rewritten in place) may still fit, later appended frames do not; what is
+// left is a committed prefix of the uninterrupted run (docs/FORMAT.md, "Commits").
 TEST_F(FullDisk, FileSizeLimitHitWhileAppendingStopsCleanly) {
   const std::string out = (dir / "run.h5").string();
   make_resumable(out);
   ChildOptions o;
   o.file_size_limit = static_cast<long long>(fs::file_size(out) + 2048);
-  expect_clean_failure(out, o, {"File too large", "disk full"});
+  expect_clean_failure(out, o, {"File too large", "disk full"}, true);
   expect_resumes_exactly(out);
 }
 
