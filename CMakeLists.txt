@@ -49,6 +49,7 @@ if(NOT GRANULAR_GIT_COMMIT)
 endif()
 
 enable_testing()
+add_subdirectory(stats)
 add_subdirectory(sim)
 set(GRANULAR_SKIP_PARTS "" CACHE STRING "Parts not to build (developer option), e.g. analysis;render")
 foreach(part analysis render farm figures)

@@ -3,7 +3,6 @@
 find_package(Ceres REQUIRED)
 
 add_library(granular_analysis STATIC
-  block_average.cpp
   run_reader.cpp
   run_set.cpp
   flow_curves.cpp
@@ -20,5 +19,5 @@ add_library(granular_analysis STATIC
 # Headers are included as "analysis/<name>.hpp".
 target_include_directories(granular_analysis PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(granular_analysis
-  PUBLIC granular_h5md Eigen3::Eigen nlohmann_json::nlohmann_json
+  PUBLIC granular_h5md granular_stats Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE Ceres::ceres fmt::fmt PkgConfig::TOMLPP)

@@ -15,7 +15,20 @@ json est(const Estimate& e) {
   if (e.bootstrap_error) j["bootstrap_stderr"] = number(*e.bootstrap_error);
   if (e.fixed) j["fixed"] = true;
   if (e.at_bound) j["at_bound"] = true;
+  if (e.at_edge) j["at_data_edge"] = true;
   return j;
+}
+
+// 1 / x, the caption's convention (MODEL.md 6).
+json inverse(const Estimate& e) {
+  return {{"value", number(1.0 / e.value)}, {"stderr", number(e.error / (e.value * e.value))}};
+}
+
+json excluded(const std::vector<ExcludedPoint>& v) {
+  json a = json::array();
+  for (const auto& x : v)
+    a.push_back({{"mu", x.mu}, {"phi", x.phi}, {"rate", x.rate}, {"branch", name_of(x.branch)}, {"reason", x.reason}});
+  return a;
 }
 
 void put(json& j, const char* key, const std::optional<Estimate>& e) {
@@ -23,7 +36,9 @@ void put(json& j, const char* key, const std::optional<Estimate>& e) {
 }
 
 json quality(const FitQuality& q) {
-  return {{"chi2", number(q.chi2)}, {"ndf", q.ndf}, {"reduced_chi2", number(q.reduced_chi2())}};
+  return {{"chi2", number(q.chi2)}, {"ndf", q.ndf}, {"reduced_chi2", number(q.reduced_chi2())},
+          {"errors_scaled_by", number(q.error_scale)},
+          {"residual_scale", {{"S", q.residual_scale[0]}, {"P", q.residual_scale[1]}, {"Z", q.residual_scale[2]}}}};
 }
 
 json collapse(const std::optional<CollapseQuality>& c) {
@@ -51,6 +66,8 @@ json solid(const SolidCollapseFit& f) {
   if (f.d) j["d"] = est(*f.d);
   if (f.zeta) j["zeta"] = est(*f.zeta);
   j["quality"] = quality(f.quality);
+  j["quality"]["residual_correlation"] = {{"S_P", f.residual_correlation[0]}, {"S_Z", f.residual_correlation[1]},
+                                          {"P_Z", f.residual_correlation[2]}};
   j["collapse_quality"] = {{"S", collapse(f.collapse_S)}, {"P", collapse(f.collapse_P)}, {"Z", collapse(f.collapse_Z)}};
   j["points"] = json::array();
   for (const auto& p : f.points)
@@ -70,6 +87,7 @@ json liquid(const LiquidCollapseFit& f) {
   }
   j["C_S"] = est(f.C_S), j["C_P"] = est(f.C_P), j["lambda"] = est(f.lambda);
   j["quality"] = quality(f.quality);
+  j["quality"]["residual_correlation"] = {{"S_P", f.residual_correlation}};
   j["collapse_quality"] = {{"S", collapse(f.collapse_S)}, {"P", collapse(f.collapse_P)}};
   j["points"] = json::array();
   for (const auto& p : f.points)
@@ -85,11 +103,14 @@ json to_json(const FitReport& r) {
   j["inputs"] = {{"files", r.files}, {"skipped", json::array()}};
   for (const auto& [f, why] : r.skipped) j["inputs"]["skipped"].push_back({{"file", f}, {"reason", why}});
   j["options"] = {{"s_threshold", o.s_threshold}, {"alpha_threshold", o.alpha_threshold}, {"tie_phi_S0", o.tie_phi_S0},
-                  {"liquid_max_rate", number(o.liquid_max_rate)}, {"min_points_per_mu", o.min_points_per_mu},
+                  {"liquid_max_rate", number(o.liquid_max_rate)}, {"min_points_per_mu", o.min_points_per_mu}, {"bagnold_tolerance", o.bagnold_tolerance},
                   {"loss", o.fit.loss == Loss::none ? "none" : o.fit.loss == Loss::huber ? "huber" : "cauchy"},
                   {"loss_scale", o.fit.loss_scale}, {"bootstrap", o.fit.bootstrap}, {"seed", o.fit.seed}};
-  j["errors"] = {{"stderr", "ceres::Covariance of the normalised residuals (jammed fraction: inverse binomial Fisher information)"},
-                 {"bootstrap_stderr", "jammed fraction: bootstrap over QS samples; collapses: parametric bootstrap over points"},
+  j["errors"] = {{"stderr", "ceres::Covariance of the normalised residuals (jammed fraction: inverse binomial Fisher information), "
+                            "multiplied by sqrt(chi2 / ndf) where the reduced chi2 exceeds 1 (each fit's quality.errors_scaled_by)"},
+                 {"bootstrap_stderr", "jammed fraction: bootstrap over QS samples; collapses: residual bootstrap around the fitted model, "
+                                      "whole points (S, P, Z of one window together) drawn with replacement"},
+                 {"at_data_edge", "a critical fraction within max(3 stderr, 5e-4) of the nearest data phi: a bound, not a measurement"},
                  {"block_size", "per point, rows per block of the block average behind its error"}};
 
   j["per_mu"] = json::array();
@@ -102,8 +123,17 @@ json to_json(const FitReport& r) {
     put(e, "B", m.B);
     put(e, "B_P", m.B_P);
     put(e, "Z_c", m.Z_c);
+    // The paper's captions list 1/A and (probably) 1/B: MODEL.md 6.
+    if (m.A && !m.A->fixed) e["inverse_A"] = inverse(*m.A);
+    if (m.B && !m.B->fixed) e["inverse_B"] = inverse(*m.B);
+    if (m.B_P && !m.B_P->fixed) e["inverse_B_P"] = inverse(*m.B_P);
+    put(e, "A_from_S_over_P", m.A_from_friction);
+    put(e, "B_over_B_P", m.B_ratio);
+    put(e, "B_over_B_P_from_S_over_P", m.B_ratio_from_friction);
     j["per_mu"].push_back(e);
   }
+  j["convention"] = "A, B as printed (S / A = Pi_S, S / (B rate^2) = C (phi_L - phi)^-lambda); inverse_A, inverse_B are what the "
+                    "paper's captions list; A_from_S_over_P = (S/P)(mu) / (S/P)(mu_0) on the jammed solid branch checks A";
   if (!r.solid.failure) {
     j["beta"] = est(r.solid.beta);
     if (r.solid.zeta) j["zeta"] = est(*r.solid.zeta);
@@ -124,6 +154,12 @@ json to_json(const FitReport& r) {
   j["fits"]["solid_collapse_fixed_exponents"] = solid(r.solid_fixed);
   j["fits"]["liquid_collapse"] = liquid(r.liquid);
   j["fits"]["liquid_collapse_fixed_exponent"] = liquid(r.liquid_fixed);
+  j["fits"]["solid_collapse"]["excluded"] = excluded(r.solid_excluded);
+  j["fits"]["liquid_collapse"]["excluded"] = excluded(r.liquid_excluded);
+  j["fits"]["liquid_collapse"]["selection"] =
+      std::isfinite(o.liquid_max_rate)
+          ? "every flowing liquid-branch point up to --liquid-max-rate (the Bagnold test overridden)"
+          : "Bagnold regime: |d ln S / d ln rate - 2| <= bagnold_tolerance + 2 errors at the point";
 
   j["hysteresis"] = json::array();
   for (const auto& h : r.hysteresis)

@@ -2,12 +2,22 @@
 // quality of each fit, hysteresis areas, low-shear limits, and what could not be fitted.
 #include <fmt/format.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "analysis/run_fit.hpp"
 
 namespace granular::analysis {
 namespace {
+
+std::string fmt_scaled(const FitQuality& q) {
+  std::string s;
+  const char* names[] = {"S", "P", "Z"};
+  for (int a = 0; a < 3; ++a)
+    if (q.residual_scale[a] > 1.0) s += fmt::format("{}{} errors × {:.3g}", s.empty() ? "" : ", ", names[a], q.residual_scale[a]);
+  if (q.error_scale > 1.0) s += fmt::format("{}all errors × {:.3g}", s.empty() ? "" : ", then ", q.error_scale);
+  return s.empty() ? "" : " (" + s + ")";
+}
 
 std::string fmt_est(const std::optional<Estimate>& e) {
   if (!e) return "—";
@@ -16,10 +26,24 @@ std::string fmt_est(const std::optional<Estimate>& e) {
   std::string s = fmt::format("{:.5g} ± {:.2g}", e->value, e->error);
   if (e->bootstrap_error) s += fmt::format(" [bs {:.2g}]", *e->bootstrap_error);
   if (e->at_bound) s += " (at bound)";
+  if (e->at_edge) s += " (at data edge: a bound, not a measurement)";
   return s;
 }
 
-std::string fmt_quality(const FitQuality& q) { return fmt::format("{:.3g} / {} = {:.3g}", q.chi2, q.ndf, q.reduced_chi2()); }
+std::string fmt_inverse(const std::optional<Estimate>& e) {
+  if (!e || e->fixed) return "—";
+  return fmt::format("{:.3g} ± {:.2g}", 1.0 / e->value, e->error / (e->value * e->value));
+}
+
+void excluded_list(std::ostringstream& md, const char* title, const std::vector<ExcludedPoint>& v) {
+  if (v.empty()) return;
+  md << fmt::format("\n### {}\n\n| mu | phi | branch | rate | why left out |\n|---|---|---|---|---|\n", title);
+  for (const auto& x : v) md << fmt::format("| {:g} | {:g} | {} | {:.3g} | {} |\n", x.mu, x.phi, name_of(x.branch), x.rate, x.reason);
+}
+
+std::string fmt_quality(const FitQuality& q) {
+  return fmt::format("{:.3g} / {} = {:.3g}{}", q.chi2, q.ndf, q.reduced_chi2(), fmt_scaled(q));
+}
 
 std::string fmt_hh(const std::optional<CollapseQuality>& c) {
   return c ? fmt::format("{:.3g} ({} pts)", c->value, c->overlapping_points) : "—";
@@ -33,14 +57,28 @@ std::string to_markdown(const FitReport& r, const std::vector<std::string>& figu
   md << fmt::format("{} run file(s) read, {} skipped. S_th = {:g}, alpha_th = {:g}, phi_S(0) tied to phi_C(0): {}.\n\n",
                     r.files.size(), r.skipped.size(), r.options.s_threshold, r.options.alpha_threshold,
                     r.options.tie_phi_S0 ? "yes" : "no");
-  md << "Errors: value ± standard error from ceres::Covariance, [bs ...] the bootstrap standard error "
-        "(jammed fraction: over QS samples; collapses: parametric, over points). Definitions: docs/ANALYSIS.md.\n\n";
+  md << "Errors: value ± standard error from ceres::Covariance, multiplied by sqrt(chi2 / ndf) where the reduced chi2 "
+        "exceeds 1 (marked \"errors × k\" in the fit-quality table); [bs ...] the bootstrap standard error "
+        "(jammed fraction: over QS samples; collapses: residual bootstrap around the fitted model, whole points). "
+        "Definitions: docs/ANALYSIS.md.\n\n";
 
   md << "## Critical fractions and prefactors per mu\n\n";
   md << "| mu | phi_C | phi_S | phi_L | A | B (S) | B (P) | Z_c |\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : r.per_mu)
     md << fmt::format("| {:g} | {} | {} | {} | {} | {} | {} | {} |\n", m.mu, fmt_est(m.phi_C), fmt_est(m.phi_S),
                       fmt_est(m.phi_L), fmt_est(m.A), fmt_est(m.B), fmt_est(m.B_P), fmt_est(m.Z_c));
+
+  md << "\n## A and B in the paper's convention\n\n"
+        "A, B above are as the paper prints them (S / A = Pi_S, S / (B rate^2) = C_S (phi_L - phi)^-lambda), so friction gives "
+        "A > 1; the captions list 1/A (and probably 1/B). Checks from the data: A against (S/P)(mu) / (S/P)(mu_0) on the "
+        "jammed solid branch, B_S / B_P against the same ratio of the liquid branch's S / P (MODEL.md 6).\n\n"
+        "| mu | 1/A (caption: 0.4, 0.3, 0.3, 0.3 at mu = 0.2, 0.4, 0.8, 2) | A | A from S/P | 1/B (S) | 1/B (P) | B_S / B_P | same from S/P |\n"
+        "|---|---|---|---|---|---|---|---|\n";
+  for (const auto& m : r.per_mu)
+    if ((m.A && !m.A->fixed) || (m.B && !m.B->fixed))
+      md << fmt::format("| {:g} | {} | {} | {} | {} | {} | {} | {} |\n", m.mu, fmt_inverse(m.A), fmt_est(m.A),
+                        fmt_est(m.A_from_friction), fmt_inverse(m.B), fmt_inverse(m.B_P), fmt_est(m.B_ratio),
+                        fmt_est(m.B_ratio_from_friction));
 
   md << "\n## Exponents\n\n| exponent | free fit | paper's fixed value |\n|---|---|---|\n";
   md << fmt::format("| beta (S, P ~ (phi - phi_S)^beta) | {} | 1 |\n", r.solid.failure ? "—" : fmt_est(r.solid.beta));
@@ -63,6 +101,13 @@ std::string to_markdown(const FitReport& r, const std::vector<std::string>& figu
   solid_row("solid branch, beta = 1, zeta = 1/2", r.solid_fixed);
   liquid_row("liquid branch, free lambda", r.liquid);
   liquid_row("liquid branch, lambda = 4", r.liquid_fixed);
+
+  md << fmt::format("\nLiquid collapse points: {}.\n",
+                    std::isfinite(r.options.liquid_max_rate)
+                        ? fmt::format("every flowing liquid-branch point up to --liquid-max-rate {:g}", r.options.liquid_max_rate)
+                        : fmt::format("the Bagnold regime, |d ln S / d ln rate - 2| <= {:g} + 2 errors", r.options.bagnold_tolerance));
+  excluded_list(md, "Points the solid collapse left out", r.solid_excluded);
+  excluded_list(md, "Points the liquid collapse left out", r.liquid_excluded);
 
   if (!r.hysteresis.empty()) {
     md << "\n## Hysteresis area\n\n| mu | phi | alpha | sweeps | G range | hysteretic (alpha > alpha_th) |\n|---|---|---|---|---|---|\n";

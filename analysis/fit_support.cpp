@@ -1,5 +1,6 @@
 #include "analysis/fit_support.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -58,6 +59,84 @@ bool at_bound(const ceres::Problem& problem, double* p) {
     return std::isfinite(b) && std::abs(*p - b) <= 1e-7 * std::max(1.0, std::abs(b));
   };
   return near(lo) || near(hi);
+}
+
+void mark_edge(Estimate& e, double edge) {
+  if (std::abs(e.value - edge) < std::max(3.0 * e.error, 5e-4)) e.at_edge = true;
+}
+
+void scale_errors(FitQuality& q, const std::vector<Estimate*>& es, double prior) {
+  const double k = q.scale_needed();
+  for (Estimate* e : es)
+    if (!e->fixed) e->error *= k;
+  q.chi2 *= prior * prior;
+  q.error_scale = prior * k;
+}
+
+ceres::LossFunction* make_loss(const FitOptions& o, int k) {
+  FitOptions v = o;
+  v.loss_scale *= std::sqrt(double(k));
+  return make_loss(v);
+}
+
+Mat3 identity3() { return {1, 0, 0, 0, 1, 0, 0, 0, 1}; }
+
+Mat3 whitening(const Mat3& R, int k) {
+  double L[3][3] = {};
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double s = R[3 * i + j];
+      for (int m = 0; m < j; ++m) s -= L[i][m] * L[j][m];
+      if (i == j) {
+        if (!(s > 1e-6)) return identity3();
+        L[i][i] = std::sqrt(s);
+      } else {
+        L[i][j] = s / L[j][j];
+      }
+    }
+  Mat3 W = identity3();  // forward substitution: W = L^-1 (lower triangular)
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j <= i; ++j) {
+      double s = i == j ? 1.0 : 0.0;
+      for (int m = j; m < i; ++m) s -= L[i][m] * W[3 * m + j];
+      W[3 * i + j] = s / L[i][i];
+    }
+  return W;
+}
+
+Mat3 residual_correlation(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims, int min_pairs) {
+  Mat3 R = identity3();
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b) {
+      double sab = 0, saa = 0, sbb = 0;
+      int n = 0;
+      for (std::size_t i = 0; i < e.size(); ++i) {
+        if (dims[i] <= b) continue;
+        sab += e[i][a] * e[i][b], saa += e[i][a] * e[i][a], sbb += e[i][b] * e[i][b], ++n;
+      }
+      const double rho = n >= min_pairs && saa > 0 && sbb > 0 ? std::clamp(sab / std::sqrt(saa * sbb), -0.95, 0.95) : 0.0;
+      R[3 * a + b] = R[3 * b + a] = rho;
+    }
+  return R;
+}
+
+std::array<double, 3> residual_scale(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims, int ndf) {
+  std::array<double, 3> ss{0, 0, 0}, n{0, 0, 0};
+  double total = 0;
+  for (std::size_t i = 0; i < e.size(); ++i)
+    for (int a = 0; a < dims[i]; ++a) ss[a] += e[i][a] * e[i][a], n[a] += 1, total += 1;
+  std::array<double, 3> s{1, 1, 1};
+  if (ndf <= 0) return s;
+  for (int a = 0; a < 3; ++a)
+    if (n[a] > 0) s[a] = std::max(1.0, std::sqrt(ss[a] / n[a] * total / double(ndf)));
+  return s;
+}
+
+Mat3 scaled(const Mat3& R, const std::array<double, 3>& s) {
+  Mat3 C = R;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) C[3 * a + b] *= s[a] * s[b];
+  return C;
 }
 
 std::optional<double> spread(const std::vector<double>& r) {

@@ -3,6 +3,7 @@
 #pragma once
 #include <ceres/ceres.h>
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -26,6 +27,34 @@ std::optional<std::vector<double>> standard_errors(ceres::Problem& problem, cons
 
 // Whether a scalar parameter ended on one of its bounds (relative 1e-7 of the bound).
 bool at_bound(const ceres::Problem& problem, double* param);
+
+// Marks `e` as at the data's edge when |e - edge| < max(3 e.error, 5e-4).
+void mark_edge(Estimate& e, double edge);
+
+// Reduced chi^2 > 1 (MODEL.md 6): multiplies the covariance errors of `es` by
+// q.scale_needed() and records the total factor in q. `prior`: the factor the residuals were
+// already divided by (the first pass's sqrt(chi^2 / ndf), so the robust loss acts in units
+// of the actual scatter); q.chi2 comes in those units and leaves in the data's own.
+void scale_errors(FitQuality& q, const std::vector<Estimate*>& es, double prior = 1.0);
+
+// The robust loss of a block of k residuals (its threshold on the block's norm grows as sqrt k).
+ceres::LossFunction* make_loss(const FitOptions& o, int k);
+
+// Correlated residuals of one point (S and P of one window; Z too): R is the correlation
+// matrix of a point's normalised residuals (row-major 3x3, the first k rows used), W the
+// whitening matrix L^-1 of R = L L^T, so W e has unit covariance. Identity where R is not
+// positive definite.
+using Mat3 = std::array<double, 9>;
+Mat3 identity3();
+Mat3 whitening(const Mat3& R, int k);
+// The correlations of the normalised residual vectors e (each with `dims` of 2 or 3 valid
+// entries), |rho| capped at 0.95; zero where fewer than `min_pairs` pairs exist.
+Mat3 residual_correlation(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims, int min_pairs = 6);
+// Per observable, max(1, sqrt(sum e_a^2 / n_a * n / ndf)): the residual scatter where it exceeds
+// the attached errors (n, ndf of the whole fit).
+std::array<double, 3> residual_scale(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims, int ndf);
+// Covariance diag(s) R diag(s).
+Mat3 scaled(const Mat3& R, const std::array<double, 3>& s);
 
 // Sample standard deviation of bootstrap replicates (empty for fewer than 2).
 std::optional<double> spread(const std::vector<double>& replicates);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <fmt/format.h>
 #include <tuple>
 
 namespace granular::analysis {
@@ -36,6 +37,22 @@ bool jammed_at_lowest_rate(const FlowCurve& c, double s_threshold) {
   if (c.points.empty()) return false;
   if (auto slope = low_rate_slope(c)) return *slope < 1.0;
   return c.points.front().S.value > s_threshold;
+}
+
+double isostatic_Z(double mu) { return mu > 0 ? 3.0 : 4.0; }
+
+JammedTest jammed_state(const FlowCurve& c, double s_threshold) {
+  if (c.points.empty()) return {false, "no points"};
+  if (auto slope = low_rate_slope(c))
+    return {*slope < 1.0, fmt::format("low-rate slope d ln S / d ln rate = {:.3g} ({} 1)", *slope, *slope < 1.0 ? "<" : ">=")};
+  const auto& p = c.points.front();
+  if (!(p.S.value > s_threshold)) return {false, fmt::format("one rate, S = {:.3g} <= S_th = {:g}", p.S.value, s_threshold)};
+  if (!(p.Z.error > 0))
+    return {false, "one rate and no coordination number without rattlers: jamming undecided (run a second rate, or set "
+                   "protocol.branch = \"solid\" in its config)"};
+  const double Ziso = isostatic_Z(c.mu);
+  return {p.Z.value >= Ziso, fmt::format("one rate, S > S_th and Z (no rattlers) = {:.3g} {} Z_iso = {:g}", p.Z.value,
+                                         p.Z.value >= Ziso ? ">=" : "<", Ziso)};
 }
 
 }  // namespace granular::analysis

@@ -184,6 +184,8 @@ JammedFractionFit fit_jammed_fraction(double mu, const std::vector<JammedFractio
     chi2 += binomial_weight(p.samples, F) * (p.f() - F) * (p.f() - F);
   }
   fit.quality = {chi2, int(pts.size()) - 2};
+  // Over-dispersed counts (Pearson chi^2 / ndf > 1): errors scaled (MODEL.md 6).
+  detail::scale_errors(fit.quality, {&*fit.phi_C, &*fit.width});
 
   if (o.bootstrap > 1) {
     std::mt19937_64 rng(o.seed);

@@ -11,14 +11,20 @@
 namespace granular::analysis {
 namespace {
 
-// ln y = ln B(mu) + ln C + 2 ln rate - lambda ln(phi_L(mu) - phi)    (y = S or P)
+// ln y = ln B(mu) + ln C + 2 ln rate - lambda ln(phi_L(mu) - phi)    (y = S or P);
+// one point's two normalised residuals, whitened: r = W e (S and P of one window correlate).
 struct BagnoldResidual {
-  double phi, ln_rate, ln_y, sigma;
+  double phi, ln_rate, ln_S, s_S, ln_P, s_P;
+  detail::Mat3 W;
   template <typename T>
-  bool operator()(const T* phi_L, const T* B, const T* C, const T* lambda, T* r) const {
+  bool operator()(const T* phi_L, const T* B_S, const T* C_S, const T* B_P, const T* C_P, const T* lambda, T* r) const {
     const T x = phi_L[0] - T(phi);
     if (!(x > T(0))) return false;
-    r[0] = (T(ln_y) - (log(B[0]) + log(C[0]) + T(2.0 * ln_rate) - lambda[0] * log(x))) / T(sigma);
+    const T scale = T(2.0 * ln_rate) - lambda[0] * log(x);
+    const T e0 = (T(ln_S) - (log(B_S[0]) + log(C_S[0]) + scale)) / T(s_S);
+    const T e1 = (T(ln_P) - (log(B_P[0]) + log(C_P[0]) + scale)) / T(s_P);
+    r[0] = T(W[0]) * e0;
+    r[1] = T(W[3]) * e0 + T(W[4]) * e1;
     return true;
   }
 };
@@ -32,7 +38,14 @@ struct Data {
   std::vector<double> mus, max_phi;
   std::vector<LiquidPoint> pts;
   std::vector<int> group;
+  detail::Mat3 R = detail::identity3(), W = detail::identity3();  // S-P residual correlation, its whitening
+  std::array<double, 3> scale{1, 1, 1};  // the first pass's residual scatter of S, P where > 1
 };
+
+BagnoldResidual residual_of(const Data& D, std::size_t i, const detail::Mat3& W) {
+  const auto& p = D.pts[i];
+  return {p.phi, std::log(p.rate), std::log(p.S.value), p.S.error / p.S.value, std::log(p.P.value), p.P.error / p.P.value, W};
+}
 
 std::vector<double*> blocks_of(Params& q) {
   std::vector<double*> b;
@@ -91,13 +104,10 @@ Solved solve(const Data& D, Params start, const LiquidCollapseOptions& o, bool w
   Params& q = s.q;
   ceres::Problem problem;
   for (std::size_t i = 0; i < D.pts.size(); ++i) {
-    const auto& p = D.pts[i];
     const int m = D.group[i];
-    using Cost = ceres::AutoDiffCostFunction<BagnoldResidual, 1, 1, 1, 1, 1>;
-    problem.AddResidualBlock(new Cost(new BagnoldResidual{p.phi, std::log(p.rate), std::log(p.S.value), p.S.error / p.S.value}),
-                             detail::make_loss(o), &q.phi_L[m], &q.B_S[m], &q.C_S, &q.lambda);
-    problem.AddResidualBlock(new Cost(new BagnoldResidual{p.phi, std::log(p.rate), std::log(p.P.value), p.P.error / p.P.value}),
-                             detail::make_loss(o), &q.phi_L[m], &q.B_P[m], &q.C_P, &q.lambda);
+    using Cost = ceres::AutoDiffCostFunction<BagnoldResidual, 2, 1, 1, 1, 1, 1, 1>;
+    problem.AddResidualBlock(new Cost(new BagnoldResidual(residual_of(D, i, D.W))), detail::make_loss(o, 2), &q.phi_L[m],
+                             &q.B_S[m], &q.C_S, &q.B_P[m], &q.C_P, &q.lambda);
   }
   for (std::size_t m = 0; m < D.mus.size(); ++m) {
     problem.SetParameterLowerBound(&q.phi_L[m], 0, D.max_phi[m] + 1e-9);
@@ -122,15 +132,46 @@ Solved solve(const Data& D, Params start, const LiquidCollapseOptions& o, bool w
   return s;
 }
 
+// The residuals of point i, whitened with W.
+std::array<double, 2> residuals(const Data& D, const Params& q, std::size_t i, const detail::Mat3& W) {
+  const int m = D.group[i];
+  std::array<double, 2> r{0, 0};
+  residual_of(D, i, W)(&q.phi_L[m], &q.B_S[m], &q.C_S, &q.B_P[m], &q.C_P, &q.lambda, r.data());
+  return r;
+}
+
+// Residual bootstrap around the fitted model: point i gets the model plus the raw
+// normalised (S, P) residual pair of a point drawn with replacement.
+std::vector<std::vector<double>> residual_bootstrap(const Data& D, const Params& best, const LiquidCollapseOptions& o) {
+  const std::size_t n = D.pts.size();
+  std::vector<std::array<double, 2>> e(n);
+  for (std::size_t i = 0; i < n; ++i) e[i] = residuals(D, best, i, detail::identity3());
+  std::mt19937_64 rng(o.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  std::vector<std::vector<double>> reps;
+  for (int b = 0; b < o.bootstrap; ++b) {
+    Data R = D;
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& p = R.pts[i];
+      const std::size_t j = pick(rng);
+      const double relS = p.S.error / p.S.value, relP = p.P.error / p.P.value;
+      p.S.value *= std::exp((e[j][0] - e[i][0]) * relS), p.S.error = relS * p.S.value;
+      p.P.value *= std::exp((e[j][1] - e[i][1]) * relP), p.P.error = relP * p.P.value;
+    }
+    Solved s = solve(R, best, o, false);
+    if (!s.converged) continue;
+    std::vector<double> v;
+    for (double* x : blocks_of(s.q)) v.push_back(*x);
+    reps.push_back(v);
+  }
+  return reps;
+}
+
 FitQuality chi2_of(const Data& D, const Params& q, int free_params) {
   FitQuality f;
   for (std::size_t i = 0; i < D.pts.size(); ++i) {
-    const auto& p = D.pts[i];
-    const int m = D.group[i];
-    const double scale = 2 * std::log(p.rate) - q.lambda * std::log(q.phi_L[m] - p.phi);
-    const double rS = (std::log(p.S.value) - std::log(q.B_S[m] * q.C_S) - scale) / (p.S.error / p.S.value);
-    const double rP = (std::log(p.P.value) - std::log(q.B_P[m] * q.C_P) - scale) / (p.P.error / p.P.value);
-    f.chi2 += rS * rS + rP * rP;
+    const auto r = residuals(D, q, i, D.W);
+    f.chi2 += r[0] * r[0] + r[1] * r[1];
   }
   f.ndf = 2 * int(D.pts.size()) - free_params;
   return f;
@@ -138,14 +179,63 @@ FitQuality chi2_of(const Data& D, const Params& q, int free_params) {
 
 }  // namespace
 
-std::vector<LiquidPoint> liquid_points(const std::vector<FlowCurve>& curves, double s_threshold, double max_rate) {
-  std::vector<LiquidPoint> out;
+namespace {
+// Local exponent d ln S / d ln rate at point i of a curve (sorted by rate): least squares over
+// i and its neighbours, with the error from the S errors. Empty for a single point.
+std::optional<std::pair<double, double>> local_exponent(const FlowCurve& c, std::size_t i) {
+  const std::size_t lo = i > 0 ? i - 1 : 0, hi = std::min(i + 1, c.points.size() - 1);
+  if (hi == lo) return std::nullopt;
+  double mx = 0, n = 0;
+  for (std::size_t k = lo; k <= hi; ++k) {
+    if (!(c.points[k].S.value > 0) || !(c.points[k].rate > 0)) return std::nullopt;
+    mx += std::log(c.points[k].rate), n += 1;
+  }
+  mx /= n;
+  double sxx = 0, sxy = 0, var = 0;
+  for (std::size_t k = lo; k <= hi; ++k) {
+    const double dx = std::log(c.points[k].rate) - mx, e = c.points[k].S.error / c.points[k].S.value;
+    sxx += dx * dx, sxy += dx * std::log(c.points[k].S.value), var += dx * dx * e * e;
+  }
+  if (!(sxx > 0)) return std::nullopt;
+  return std::make_pair(sxy / sxx, std::sqrt(var) / sxx);
+}
+}  // namespace
+
+LiquidSelection select_liquid_points(const std::vector<FlowCurve>& curves, const BagnoldSelectionOptions& o) {
+  LiquidSelection out;
+  const bool override_rate = std::isfinite(o.max_rate);
   for (const auto& c : curves) {
-    if (c.branch != Branch::liquid || jammed_at_lowest_rate(c, s_threshold)) continue;
-    for (const auto& p : c.points)
-      if (p.rate <= max_rate) out.push_back({c.mu, c.phi, p.rate, p.S, p.P});
+    if (c.branch == Branch::solid) continue;
+    const bool jammed = c.branch == Branch::liquid ? jammed_at_lowest_rate(c, o.s_threshold) : jammed_state(c, o.s_threshold).jammed;
+    if (c.branch == Branch::steady && c.points.size() < 2) continue;  // a one-rate plain run: see the solid selection
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const auto& p = c.points[i];
+      auto exclude = [&](const std::string& why) { out.excluded.push_back({c.mu, c.phi, p.rate, c.branch, why}); };
+      if (jammed) {
+        exclude("the curve is jammed at its smallest rate (a yield stress, not Bagnold flow)");
+        continue;
+      }
+      if (override_rate) {
+        if (p.rate <= o.max_rate) out.points.push_back({c.mu, c.phi, p.rate, p.S, p.P});
+        else exclude(fmt::format("rate above --liquid-max-rate {:g}", o.max_rate));
+        continue;
+      }
+      const auto s = local_exponent(c, i);
+      if (!s) {
+        exclude("one rate only: the rate^2 law cannot be checked (give two or more rates, or --liquid-max-rate)");
+        continue;
+      }
+      if (std::abs(s->first - 2.0) <= o.tolerance + 2.0 * s->second) out.points.push_back({c.mu, c.phi, p.rate, p.S, p.P});
+      else
+        exclude(fmt::format("local d ln S / d ln rate = {:.3g} +- {:.2g}, not 2 within {:g} + 2 errors: outside the Bagnold regime",
+                            s->first, s->second, o.tolerance));
+    }
   }
   return out;
+}
+
+std::vector<LiquidPoint> liquid_points(const std::vector<FlowCurve>& curves, double s_threshold, double max_rate) {
+  return select_liquid_points(curves, {s_threshold, 0.25, max_rate}).points;
 }
 
 LiquidCollapseFit fit_liquid_collapse(std::vector<LiquidPoint> points, const LiquidCollapseOptions& o) {
@@ -192,27 +282,29 @@ LiquidCollapseFit fit_liquid_collapse(std::vector<LiquidPoint> points, const Liq
     fit.failure = "the liquid-branch fit did not converge";
     return fit;
   }
+  {  // S and P of one window are correlated: estimate it from the residuals, refit whitened.
+    std::vector<std::array<double, 3>> e;
+    for (std::size_t i = 0; i < D.pts.size(); ++i) {
+      const auto r = residuals(D, best.q, i, detail::identity3());
+      e.push_back({r[0], r[1], 0.0});
+    }
+    D.R = detail::residual_correlation(e, std::vector<int>(e.size(), 2));
+    const int M = int(D.mus.size());
+    const int ndf = 2 * int(D.pts.size()) - (3 * M - 2 + 2 + (o.fixed_lambda ? 0 : 1));
+    D.scale = detail::residual_scale(e, std::vector<int>(e.size(), 2), ndf);
+    D.W = detail::whitening(detail::scaled(D.R, D.scale), 2);
+    best = solve(D, best.q, o, true);
+    if (!best.converged) {
+      fit.failure = "the liquid-branch fit did not converge";
+      return fit;
+    }
+  }
   if (!best.errors) {
     fit.failure = "the liquid-branch covariance is rank deficient: the data do not determine every parameter";
     return fit;
   }
   std::vector<std::vector<double>> reps;
-  if (o.bootstrap > 1) {
-    std::mt19937_64 rng(o.seed);
-    std::normal_distribution<double> g(0.0, 1.0);
-    for (int b = 0; b < o.bootstrap; ++b) {
-      Data R = D;
-      for (auto& p : R.pts) {
-        p.S.value *= std::exp(g(rng) * p.S.error / p.S.value);
-        p.P.value *= std::exp(g(rng) * p.P.error / p.P.value);
-      }
-      Solved r = solve(R, best.q, o, false);
-      if (!r.converged) continue;
-      std::vector<double> v;
-      for (double* x : blocks_of(r.q)) v.push_back(*x);
-      reps.push_back(v);
-    }
-  }
+  if (o.bootstrap > 1) reps = residual_bootstrap(D, best.q, o);
   Params& q = best.q;
   auto blocks = blocks_of(q);
   auto est = [&](std::size_t k) {
@@ -240,6 +332,26 @@ LiquidCollapseFit fit_liquid_collapse(std::vector<LiquidPoint> points, const Liq
   if (o.fixed_lambda) fit.lambda = Estimate::held(*o.fixed_lambda);
   else ++free_params;
   fit.quality = chi2_of(D, q, free_params);
+  fit.residual_correlation = D.R[1];
+  {  // reduced chi^2 > 1: covariance errors scaled by sqrt(chi^2 / ndf) (MODEL.md 6)
+    std::vector<Estimate*> all = {&fit.C_S, &fit.C_P, &fit.lambda};
+    for (auto& pm : fit.per_mu) {
+      all.push_back(&pm.phi_L);
+      if (pm.B_S) all.push_back(&*pm.B_S);
+      if (pm.B_P) all.push_back(&*pm.B_P);
+    }
+    detail::scale_errors(fit.quality, all);
+  }
+  {  // chi^2 with the attached errors, as read from the files
+    double c = 0;
+    for (std::size_t i = 0; i < D.pts.size(); ++i) {
+      const auto r = residuals(D, q, i, detail::identity3());
+      c += r[0] * r[0] + r[1] * r[1];
+    }
+    fit.quality.chi2 = c;
+    fit.quality.residual_scale = D.scale;
+  }
+  for (std::size_t m = 0; m < M; ++m) detail::mark_edge(fit.per_mu[m].phi_L, D.max_phi[m]);
   fit.points = D.pts;
   if (M > 1) {
     std::vector<CollapsePoint> cs, cp;

@@ -24,7 +24,18 @@ struct LiquidPoint {
 struct LiquidCollapseOptions : FitOptions {
   std::optional<double> fixed_lambda;  // e.g. 4, the paper's exponent
   int min_points_per_mu = 3;
-  double max_rate = std::numeric_limits<double>::infinity();  // Bagnold regime: rates up to this
+  double max_rate = std::numeric_limits<double>::infinity();  // drops points above this rate
+};
+
+// Which liquid-branch points are in the Bagnold regime (MODEL.md 6; docs/ANALYSIS.md):
+// the local exponent s = d ln S / d ln rate at a point (least-squares slope over the point
+// and its neighbours in rate, with its error sigma_s from the S errors) must satisfy
+// |s - 2| <= tolerance + 2 sigma_s. A finite `max_rate` (--liquid-max-rate) overrides the
+// test: then every point up to that rate is used, as the user asked.
+struct BagnoldSelectionOptions {
+  double s_threshold = 1e-7;
+  double tolerance = 0.25;
+  double max_rate = std::numeric_limits<double>::infinity();
 };
 
 struct LiquidPerMu {
@@ -39,17 +50,26 @@ struct LiquidCollapseFit {
   std::vector<LiquidPerMu> per_mu;
   Estimate C_S, C_P, lambda;
   FitQuality quality;
+  double residual_correlation = 0;  // of a point's S and P residuals, whitened in the final fit
   std::optional<CollapseQuality> collapse_S, collapse_P;
   std::vector<LiquidPoint> points;
   NotFittedList not_fitted;
 };
 
-// Liquid-branch points in flow: every point up to max_rate of each liquid-branch curve that
-// is not jammed at its smallest rate (flow_curves.hpp).
+// Points of liquid-branch (and steady, not jammed: a plain run of unknown history) curves
+// that are not jammed at their smallest rate and pass the Bagnold test; the rest of those
+// curves' points in `excluded`, with the reason (single-rate curves cannot show rate^2).
+struct LiquidSelection {
+  std::vector<LiquidPoint> points;
+  std::vector<ExcludedPoint> excluded;
+};
+LiquidSelection select_liquid_points(const std::vector<FlowCurve>& curves, const BagnoldSelectionOptions& options);
 std::vector<LiquidPoint> liquid_points(const std::vector<FlowCurve>& curves, double s_threshold, double max_rate);
 
-// ln-space residuals (ln y - ln model) / (dy / y); errors from ceres::Covariance and a
-// parametric bootstrap over points.
+// ln-space residuals (ln y - ln model) / (dy / y); errors from ceres::Covariance, scaled by
+// sqrt(chi^2 / ndf) where that exceeds 1; bootstrap: residual bootstrap around the fitted
+// model, S and P of a point resampled together. phi_L is marked at_edge within max(3 errors,
+// 5e-4) of the largest phi used.
 LiquidCollapseFit fit_liquid_collapse(std::vector<LiquidPoint> points, const LiquidCollapseOptions& options);
 
 }  // namespace granular::analysis

@@ -18,19 +18,25 @@ Estimate mean_over(const std::vector<Estimate>& v) {
   return {m, std::sqrt(ss / (n - 1) / n)};
 }
 
+// (mu, phi) to 1e-9: the methods' files state phi each in their own way (0.8 typed in a
+// config, 0.795 + 0.005 computed by a plan), and the three must meet at one (mu, phi).
+std::pair<double, double> key_of(double mu, double phi) {
+  return {std::round(mu * 1e9) / 1e9, std::round(phi * 1e9) / 1e9};
+}
+
 }  // namespace
 
 std::vector<LowShearLimit> low_shear_limits(const std::vector<StatePoint>& points, const std::vector<QsSample>& qs) {
   std::map<std::pair<double, double>, LowShearLimit> byKey;
   std::map<std::pair<double, double>, std::vector<const StatePoint*>> sc;
   for (const auto& p : points) {
-    auto& L = byKey[{p.mu, p.phi}];
-    L.mu = p.mu, L.phi = p.phi;
+    auto& L = byKey[key_of(p.mu, p.phi)];
+    L.mu = key_of(p.mu, p.phi).first, L.phi = key_of(p.mu, p.phi).second;
     if (p.method == Method::sllod) {
       if (!L.SL || p.rate < L.SL->rate) L.SL = MethodLimit{p.S, p.P, p.rate, 0};
       L.SL->runs += 1;
     } else if (p.method == Method::stress) {
-      sc[{p.mu, p.phi}].push_back(&p);
+      sc[key_of(p.mu, p.phi)].push_back(&p);
     }
   }
   for (const auto& [key, list] : sc) {
@@ -40,7 +46,7 @@ std::vector<LowShearLimit> low_shear_limits(const std::vector<StatePoint>& point
     byKey[key].SC = MethodLimit{mean_over(S), mean_over(P), rate, int(list.size())};
   }
   std::map<std::pair<double, double>, std::vector<const QsSample*>> qsBy;
-  for (const auto& s : qs) qsBy[{s.mu, s.phi}].push_back(&s);
+  for (const auto& s : qs) qsBy[key_of(s.mu, s.phi)].push_back(&s);
   for (const auto& [key, list] : qsBy) {
     std::vector<Estimate> S, P;
     for (const auto* s : list) S.push_back(s->S), P.push_back(s->P);

@@ -23,6 +23,39 @@ void append(NotFittedList& to, const NotFittedList& from, const std::string& pre
   }
 }
 
+// What data would let a quantity be fitted (appended to every "not fitted").
+std::string advice(const std::string& q) {
+  if (q == "phi_C" || q == "phi_C_width")
+    return "QS runs (protocol.kind = \"quasistatic\") at 3 or more phi across the transition, several samples each";
+  if (q == "phi_S" || q == "Z_c" || q == "solid_collapse" || q == "beta" || q == "zeta" || q == "phi_S(0) = phi_C(0)")
+    return "3 or more jammed solid-branch states at 2 or more phi above phi_C at this mu (sweeps, or SL runs with "
+           "protocol.branch = \"solid\", or plain SL runs whose Z without rattlers reaches the isostatic value)";
+  if (q == "A" || q == "B" || q == "collapse_quality" || q == "liquid_collapse_quality")
+    return "the same runs at a second friction coefficient mu (A and B are relative to the smallest mu)";
+  if (q == "phi_L" || q == "lambda" || q == "liquid_collapse")
+    return "liquid-branch states below phi_L at 2 or more rates in the Bagnold regime (S ~ rate^2), at 2 or more phi "
+           "(sweeps' increasing branch, or SL runs with protocol.branch = \"liquid\")";
+  if (q.rfind("alpha", 0) == 0) return "a sweep (protocol.kind = \"sweep\") at this (mu, phi): both branches at common rates";
+  return "";
+}
+
+// Weighted mean of S / P over (S, P) pairs, per mu (the liquid branch's level for the B check).
+std::vector<FrictionLevel> liquid_levels(const std::vector<LiquidPoint>& pts) {
+  std::vector<MacroscopicFriction> v;
+  for (const auto& p : pts) {
+    const double r = p.S.value / p.P.value;
+    const double e = r * std::hypot(p.S.error / p.S.value, p.P.error / p.P.value);
+    v.push_back({p.mu, p.phi, p.rate, Branch::liquid, Estimate{r, e}});
+  }
+  return friction_levels(v);
+}
+
+// a / b with errors propagated as independent.
+Estimate ratio(const Estimate& a, const Estimate& b) {
+  const double r = a.value / b.value;
+  return {r, std::abs(r) * std::hypot(a.error / a.value, b.error / b.value)};
+}
+
 }  // namespace
 
 FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
@@ -60,7 +93,9 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
     if (r.phi_C0) so.phi_S0 = r.phi_C0;
     else r.not_fitted.push_back({"phi_S(0) = phi_C(0)", 0.0, "tie requested but phi_C(0) was not fitted: phi_S(0) fitted freely"});
   }
-  const auto sp = solid_points(r.flow_curves, o.s_threshold);
+  const auto sel = select_solid_points(r.flow_curves, o.s_threshold);
+  const auto& sp = sel.points;
+  r.solid_excluded = sel.excluded;
   r.solid = fit_solid_collapse(sp, so);
   so.fixed_beta = 1.0, so.fixed_zeta = 0.5;
   r.solid_fixed = fit_solid_collapse(sp, so);
@@ -71,7 +106,9 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
   static_cast<FitOptions&>(lo) = o.fit;
   lo.min_points_per_mu = o.min_points_per_mu;
   lo.max_rate = o.liquid_max_rate;
-  const auto lp = liquid_points(r.flow_curves, o.s_threshold, o.liquid_max_rate);
+  const auto lsel = select_liquid_points(r.flow_curves, {o.s_threshold, o.bagnold_tolerance, o.liquid_max_rate});
+  const auto& lp = lsel.points;
+  r.liquid_excluded = lsel.excluded;
   r.liquid = fit_liquid_collapse(lp, lo);
   lo.fixed_lambda = 4.0;
   r.liquid_fixed = fit_liquid_collapse(lp, lo);
@@ -86,6 +123,7 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
         std::any_of(sp.begin(), sp.end(), [&](const SolidPoint& p) { return p.mu == f.mu && p.phi == f.phi; }))
       jammed_solid.push_back(f);
   r.friction_solid = friction_levels(jammed_solid);
+  r.friction_liquid = liquid_levels(r.liquid.points);
 
   // The per-mu table, and a reason for every quantity it lacks.
   std::set<double> mus;
@@ -107,6 +145,18 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
         row.B = l.B_S ? l.B_S : std::optional<Estimate>(Estimate::held(1.0));
         row.B_P = l.B_P ? l.B_P : std::optional<Estimate>(Estimate::held(1.0));
       }
+    // The convention checks (MODEL.md 6), relative to the smallest mu of each level list.
+    auto level_ratio = [&](const std::vector<FrictionLevel>& lv) -> std::optional<Estimate> {
+      if (lv.empty() || lv.front().mu == mu) return std::nullopt;
+      for (const auto& l : lv)
+        if (l.mu == mu) return ratio(l.mean, lv.front().mean);
+      return std::nullopt;
+    };
+    if (row.A && !row.A->fixed) row.A_from_friction = level_ratio(r.friction_solid);
+    if (row.B && row.B_P && !row.B->fixed) {
+      row.B_ratio = ratio(*row.B, *row.B_P);
+      row.B_ratio_from_friction = level_ratio(r.friction_liquid);
+    }
     auto need = [&](const std::optional<Estimate>& e, const char* q, const std::string& why) {
       if (!e && !has_reason(r.not_fitted, q, mu)) r.not_fitted.push_back({q, mu, why});
     };
@@ -128,6 +178,8 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
   if (r.liquid.failure) need_global("lambda", *r.liquid.failure);
   if (!r.solid.failure && !r.solid.zeta && !std::any_of(r.not_fitted.begin(), r.not_fitted.end(), [](const auto& n) { return n.quantity == "zeta"; }))
     r.not_fitted.push_back({"zeta", std::nullopt, "no coordination numbers on the solid branch"});
+  for (auto& n : r.not_fitted)
+    if (auto a = advice(n.quantity); !a.empty()) n.reason += "; would fit with: " + a;
   return r;
 }
 

@@ -20,7 +20,8 @@ struct AnalysisOptions {
   double s_threshold = 1e-7;      // S_th of the jammed fraction (k_n / sigma_0)
   double alpha_threshold = 0.1;   // alpha_th of the hysteretic region
   bool tie_phi_S0 = false;        // hold phi_S(0) = phi_C(0), as the paper does
-  double liquid_max_rate = std::numeric_limits<double>::infinity();
+  double liquid_max_rate = std::numeric_limits<double>::infinity();  // finite: overrides the Bagnold test
+  double bagnold_tolerance = 0.25;  // |d ln S / d ln rate - 2| allowed beyond 2 errors (liquid_collapse.hpp)
   int min_points_per_mu = 3;
   FitOptions fit;                 // loss, bootstrap replicates, seed
   ReadOptions read;
@@ -32,9 +33,15 @@ struct AnalysisOptions {
 };
 
 // The paper's per-mu numbers, from the free-exponent fits (absent: see not_fitted).
+// A and B are in the paper's printed convention, S / A = Pi_S and S / (B rate^2) = ...; the
+// paper's captions list 1/A (MODEL.md 6), so the checks from the data sit beside them:
+// A_from_friction = (S/P)(mu) / (S/P)(mu_0) on the jammed solid branch (P collapses with no
+// factor), B_ratio = B_S / B_P against B_ratio_from_friction, the same ratio of the liquid
+// branch's S / P.
 struct PerMuRow {
   double mu = 0;
   std::optional<Estimate> phi_C, phi_S, phi_L, A, B, B_P, Z_c;
+  std::optional<Estimate> A_from_friction, B_ratio, B_ratio_from_friction;
 };
 
 struct FitReport {
@@ -50,6 +57,8 @@ struct FitReport {
   std::vector<LowShearLimit> low_shear;
   std::vector<MacroscopicFriction> friction;
   std::vector<FrictionLevel> friction_solid;  // S / P level over the jammed solid-branch points, per mu
+  std::vector<FrictionLevel> friction_liquid; // S / P level over the liquid points the Bagnold fit used, per mu
+  std::vector<ExcludedPoint> solid_excluded, liquid_excluded;  // points a collapse left out, and why
   std::vector<PerMuRow> per_mu;
   NotFittedList not_fitted;        // every absent quantity, with its reason
 };

@@ -35,12 +35,17 @@ std::runtime_error file_error(const std::string& path, const std::string& what) 
   return std::runtime_error(path + ": " + what);
 }
 
-std::optional<double> warmup_strain(const h5md::Reader& r) {
+std::optional<toml::table> config_of(const h5md::Reader& r) {
   try {
-    toml::table cfg = toml::parse(r.config_toml());
-    if (auto w = cfg.at_path("protocol.warmup_strain").value<double>()) return *w;
+    return toml::parse(r.config_toml());
   } catch (const std::exception&) {
   }
+  return std::nullopt;
+}
+
+std::optional<double> warmup_strain(const h5md::Reader& r) {
+  if (auto cfg = config_of(r))
+    if (auto w = cfg->at_path("protocol.warmup_strain").value<double>()) return *w;
   return std::nullopt;
 }
 
@@ -61,14 +66,21 @@ std::optional<BlockAverage> window_average(const h5md::Reader& r, const std::str
   return block_average(window, o.min_blocks);
 }
 
-// S, P, Z of a window: from `summary` when the run wrote one, else from the series.
+// Z is the coordination number of the network without rattlers (MODEL.md 6): from the
+// summary's Z_nonrattler_*, else the coordination_number_nonrattler series. A file with
+// neither gets Z.error = 0, which the fits read as "no coordination number" (never the
+// rattler-inclusive Z, which is not the isostatic count).
 void fill_window(const h5md::Reader& r, const ReadOptions& o, Estimate& S, Estimate& P, Estimate& Z,
                  std::size_t& block_size) {
   auto sum = r.attrs("summary");
+  if (sum.count("no_measuring_window") && sum["no_measuring_window"] != 0)
+    throw file_error(r.path(), "no measuring window: the run is shorter than its warmup_strain");
+  Z = {};
   if (!o.from_series && sum.count("S_mean") && sum.count("P_mean")) {
     S = {sum["S_mean"], sum.count("S_err") ? sum["S_err"] : 0.0};
     P = {sum["P_mean"], sum.count("P_err") ? sum["P_err"] : 0.0};
-    if (sum.count("Z_mean")) Z = {sum["Z_mean"], sum.count("Z_err") ? sum["Z_err"] : 0.0};
+    if (sum.count("Z_nonrattler_mean")) Z = {sum["Z_nonrattler_mean"], sum.count("Z_nonrattler_err") ? sum["Z_nonrattler_err"] : 0.0};
+    else if (auto z = window_average(r, "coordination_number_nonrattler", o)) Z = {z->mean, z->error};
     block_size = sum.count("block_size") ? std::size_t(sum["block_size"]) : 0;
     return;
   }
@@ -78,7 +90,7 @@ void fill_window(const h5md::Reader& r, const ReadOptions& o, Estimate& S, Estim
   S = {s->mean, s->error};
   P = {p->mean, p->error};
   block_size = s->block_size;
-  if (auto z = window_average(r, "coordination_number", o)) Z = {z->mean, z->error};
+  if (auto z = window_average(r, "coordination_number_nonrattler", o)) Z = {z->mean, z->error};
 }
 
 std::optional<std::string> run_string_if(const h5md::Reader& r, const std::string& key) {
@@ -110,6 +122,7 @@ void read_sweep(const h5md::Reader& r, RunData& out, const ReadOptions& o) {
     auto it = t.columns.find(name);
     return it == t.columns.end() ? 0.0 : it->second.at(i);
   };
+  std::vector<double> strain;
   for (std::size_t i = 0; i < t.columns["branch"].size(); ++i) {
     StatePoint p;
     p.mu = out.mu, p.phi = out.phi, p.N = out.N;
@@ -118,18 +131,26 @@ void read_sweep(const h5md::Reader& r, RunData& out, const ReadOptions& o) {
     p.rate = col("shear_rate", i);
     p.S = {col("S", i), col("S_err", i)};
     p.P = {col("P", i), col("P_err", i)};
-    p.Z = {col("Z", i), col("Z_err", i)};
+    // Z without rattlers (MODEL.md 6): the table's Z counts rattlers, so a table column
+    // Z_nonrattler or the row's window of the series; else no Z (error 0).
+    if (t.columns.count("Z_nonrattler")) p.Z = {col("Z_nonrattler", i), col("Z_nonrattler_err", i)};
+    else if (r.has_series("coordination_number_nonrattler") && r.has_series("strain") && t.columns.count("strain_begin") &&
+             t.columns.count("strain_end")) {
+      if (strain.empty()) strain = r.series("strain").value;
+      if (auto z = strain_window_average(r, "coordination_number_nonrattler", strain, col("strain_begin", i), col("strain_end", i), o))
+        p.Z = {z->mean, z->error};
+    }
     p.block_size = std::size_t(col("block_size", i));
     if (o.from_series) {  // the row's own window, block-averaged here
       if (!r.has_series("strain") || !t.columns.count("strain_begin") || !t.columns.count("strain_end"))
         throw file_error(r.path(), "from-series needs observables/strain and sweep strain_begin/strain_end");
-      const auto strain = r.series("strain").value;
+      if (strain.empty()) strain = r.series("strain").value;
       const double b = col("strain_begin", i), e = col("strain_end", i);
       auto s = strain_window_average(r, "shear_stress", strain, b, e, o);
       auto pr = strain_window_average(r, "pressure", strain, b, e, o);
       if (!s || !pr) throw file_error(r.path(), fmt::format("sweep row {}: fewer than 2 series rows in its window", i));
       p.S = {s->mean, s->error}, p.P = {pr->mean, pr->error}, p.block_size = s->block_size;
-      if (auto z = strain_window_average(r, "coordination_number", strain, b, e, o)) p.Z = {z->mean, z->error};
+      if (auto z = strain_window_average(r, "coordination_number_nonrattler", strain, b, e, o)) p.Z = {z->mean, z->error};
     }
     p.file = out.path;
     out.points.push_back(p);
@@ -174,9 +195,13 @@ RunData read_run(const std::string& path, const ReadOptions& options) {
   if (p.method == Method::stress) {  // the rate is an outcome under stress control
     if (auto g = window_average(r, "shear_rate", options)) p.rate = g->mean;
   }
-  if (auto b = run_string_if(r, "branch")) {
-    if (*b == "solid") p.branch = Branch::solid;
-    else if (*b == "liquid") p.branch = Branch::liquid;
+  // The branch, when the user knows it: the config's protocol.branch (or parameters/run@branch).
+  std::optional<std::string> branch = run_string_if(r, "branch");
+  if (auto cfg = config_of(r))
+    if (auto b = cfg->at_path("protocol.branch").value<std::string>()) branch = *b;
+  if (branch) {
+    if (*branch == "solid") p.branch = Branch::solid;
+    else if (*branch == "liquid") p.branch = Branch::liquid;
   }
   fill_window(r, options, p.S, p.P, p.Z, p.block_size);
   p.file = path;

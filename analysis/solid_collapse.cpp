@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
+#include <numeric>
 #include <random>
 
 #include "analysis/fit_support.hpp"
@@ -13,39 +14,42 @@ namespace {
 
 using ceres::AutoDiffCostFunction;
 
-// ln S = ln A(mu) + ln c_S + beta ln(phi - phi_S(mu))      (S / A = Pi_S(x), Pi_S = c_S x^beta)
-struct SolidStressResidual {
-  double phi, ln_y, sigma;
+// One point's normalised residuals e = ((ln S - model) / s_S, (ln P - model) / s_P, (Z - model) / s_Z):
+//   ln S = ln A(mu) + ln c_S + beta ln x,   ln P = ln c_P + beta ln x,   Z = Z_c(mu) + d x^zeta,
+// x = phi - phi_S(mu) (S / A = Pi_S(x) = c_S x^beta). The residuals are r = W e, W the
+// whitening of the correlation of S, P, Z of one window (estimated from a first fit's residuals).
+struct SolidPointModel {
+  double phi, ln_S, s_S, ln_P, s_P, Z, s_Z;
+  detail::Mat3 W;
   template <typename T>
-  bool operator()(const T* phi_S, const T* A, const T* c, const T* beta, T* r) const {
+  bool residuals(const T* phi_S, const T* A, const T* c_S, const T* beta, const T* c_P, const T* Z_c, const T* d,
+                 const T* zeta, int k, T* r) const {
     const T x = T(phi) - phi_S[0];
     if (!(x > T(0))) return false;
-    r[0] = (T(ln_y) - (log(A[0]) + log(c[0]) + beta[0] * log(x))) / T(sigma);
+    T e[3];
+    e[0] = (T(ln_S) - (log(A[0]) + log(c_S[0]) + beta[0] * log(x))) / T(s_S);
+    e[1] = (T(ln_P) - (log(c_P[0]) + beta[0] * log(x))) / T(s_P);
+    if (k == 3) e[2] = (T(Z) - (Z_c[0] + d[0] * pow(x, zeta[0]))) / T(s_Z);
+    for (int i = 0; i < k; ++i) {
+      r[i] = T(0);
+      for (int j = 0; j <= i; ++j) r[i] += T(W[3 * i + j]) * e[j];
+    }
     return true;
   }
 };
 
-// ln P = ln c_P + beta ln(phi - phi_S(mu))                  (P = Pi_P(x), Pi_P = c_P x^beta)
-struct SolidPressureResidual {
-  double phi, ln_y, sigma;
+struct SolidResidualSPZ : SolidPointModel {
   template <typename T>
-  bool operator()(const T* phi_S, const T* c, const T* beta, T* r) const {
-    const T x = T(phi) - phi_S[0];
-    if (!(x > T(0))) return false;
-    r[0] = (T(ln_y) - (log(c[0]) + beta[0] * log(x))) / T(sigma);
-    return true;
+  bool operator()(const T* phi_S, const T* A, const T* c_S, const T* beta, const T* c_P, const T* Z_c, const T* d,
+                  const T* zeta, T* r) const {
+    return residuals(phi_S, A, c_S, beta, c_P, Z_c, d, zeta, 3, r);
   }
 };
 
-// Z = Z_c(mu) + d (phi - phi_S(mu))^zeta
-struct CoordinationResidual {
-  double phi, Z, sigma;
+struct SolidResidualSP : SolidPointModel {
   template <typename T>
-  bool operator()(const T* phi_S, const T* Z_c, const T* d, const T* zeta, T* r) const {
-    const T x = T(phi) - phi_S[0];
-    if (!(x > T(0))) return false;
-    r[0] = (T(Z) - (Z_c[0] + d[0] * pow(x, zeta[0]))) / T(sigma);
-    return true;
+  bool operator()(const T* phi_S, const T* A, const T* c_S, const T* beta, const T* c_P, T* r) const {
+    return residuals(phi_S, A, c_S, beta, c_P, (const T*)nullptr, (const T*)nullptr, (const T*)nullptr, 2, r);
   }
 };
 
@@ -62,9 +66,30 @@ struct Data {
   std::vector<bool> has_Z;      // per mu: at least two Z values
   bool any_Z = false;
   bool tied = false;            // phi_S of group 0 held at options.phi_S0
+  detail::Mat3 R = detail::identity3();  // correlation of a point's (S, P, Z) residuals
+  detail::Mat3 W3 = detail::identity3(), W2 = detail::identity3();  // its whitening, with / without Z
+  std::array<double, 3> scale{1, 1, 1};  // the first pass's residual scatter of S, P, Z where > 1
 };
 
+// Free parameters of the fit (for ndf).
+int free_parameters(const Data& D, const SolidCollapseOptions& o) {
+  const int M = int(D.mus.size());
+  int n = M - (D.tied ? 1 : 0) + (M - 1) + 2 + (o.fixed_beta ? 0 : 1);
+  for (bool z : D.has_Z) n += z ? 1 : 0;
+  if (D.any_Z) n += 1 + (o.fixed_zeta ? 0 : 1);
+  return n;
+}
+
+bool z_used(const Data& D, std::size_t i);
+SolidPointModel model_of(const Data& D, std::size_t i) {
+  const auto& p = D.pts[i];
+  const bool z = z_used(D, i);
+  return {p.phi, std::log(p.S.value), p.S.error / p.S.value, std::log(p.P.value), p.P.error / p.P.value,
+          z ? p.Z.value : 0.0, z ? p.Z.error : 1.0, z ? D.W3 : D.W2};
+}
+
 bool z_usable(const SolidPoint& p) { return p.Z.error > 0; }
+bool z_used(const Data& D, std::size_t i) { return D.has_Z[D.group[i]] && z_usable(D.pts[i]); }
 
 // Starting values from per-mu straight lines (beta = 1, zeta = 1/2).
 Params initial(const Data& D, const SolidCollapseOptions& o) {
@@ -140,18 +165,14 @@ Solved solve(const Data& D, Params start, const SolidCollapseOptions& o, bool wi
   const std::size_t M = D.mus.size();
   ceres::Problem problem;
   for (std::size_t i = 0; i < D.pts.size(); ++i) {
-    const auto& p = D.pts[i];
     const int m = D.group[i];
-    problem.AddResidualBlock(new AutoDiffCostFunction<SolidStressResidual, 1, 1, 1, 1, 1>(
-                                 new SolidStressResidual{p.phi, std::log(p.S.value), p.S.error / p.S.value}),
-                             detail::make_loss(o), &q.phi_S[m], &q.A[m], &q.c_S, &q.beta);
-    problem.AddResidualBlock(new AutoDiffCostFunction<SolidPressureResidual, 1, 1, 1, 1>(
-                                 new SolidPressureResidual{p.phi, std::log(p.P.value), p.P.error / p.P.value}),
-                             detail::make_loss(o), &q.phi_S[m], &q.c_P, &q.beta);
-    if (D.has_Z[m] && z_usable(p))
-      problem.AddResidualBlock(new AutoDiffCostFunction<CoordinationResidual, 1, 1, 1, 1, 1>(
-                                   new CoordinationResidual{p.phi, p.Z.value, p.Z.error}),
-                               detail::make_loss(o), &q.phi_S[m], &q.Z_c[m], &q.d, &q.zeta);
+    const SolidPointModel pm = model_of(D, i);
+    if (z_used(D, i))
+      problem.AddResidualBlock(new AutoDiffCostFunction<SolidResidualSPZ, 3, 1, 1, 1, 1, 1, 1, 1, 1>(new SolidResidualSPZ{pm}),
+                               detail::make_loss(o, 3), &q.phi_S[m], &q.A[m], &q.c_S, &q.beta, &q.c_P, &q.Z_c[m], &q.d, &q.zeta);
+    else
+      problem.AddResidualBlock(new AutoDiffCostFunction<SolidResidualSP, 2, 1, 1, 1, 1, 1>(new SolidResidualSP{pm}),
+                               detail::make_loss(o, 2), &q.phi_S[m], &q.A[m], &q.c_S, &q.beta, &q.c_P);
   }
   for (std::size_t m = 0; m < M; ++m) {
     problem.SetParameterUpperBound(&q.phi_S[m], 0, D.min_phi[m] - 1e-9);
@@ -197,37 +218,98 @@ Solved solve(const Data& D, Params start, const SolidCollapseOptions& o, bool wi
   return s;
 }
 
+// Raw (not whitened) normalised residuals of point i, and how many are valid (2 or 3).
+std::array<double, 3> raw_residuals(const Data& D, const Params& q, std::size_t i, int& k) {
+  SolidPointModel pm = model_of(D, i);
+  pm.W = detail::identity3();
+  k = z_used(D, i) ? 3 : 2;
+  const int m = D.group[i];
+  std::array<double, 3> e{0, 0, 0};
+  pm.residuals(&q.phi_S[m], &q.A[m], &q.c_S, &q.beta, &q.c_P, &q.Z_c[m], &q.d, &q.zeta, k, e.data());
+  return e;
+}
+
+// chi^2 with the attached errors, as read from the files (no whitening, no loss).
+double raw_chi2(const Data& D, const Params& q) {
+  double c = 0;
+  for (std::size_t i = 0; i < D.pts.size(); ++i) {
+    int k = 2;
+    const auto e = raw_residuals(D, q, i, k);
+    for (int j = 0; j < k; ++j) c += e[j] * e[j];
+  }
+  return c;
+}
+
+// chi^2 of the whitened residuals (without the robust loss).
 FitQuality chi2_of(const Data& D, const Params& q, int free_params) {
   FitQuality f;
   int n = 0;
   for (std::size_t i = 0; i < D.pts.size(); ++i) {
-    const auto& p = D.pts[i];
     const int m = D.group[i];
-    const double lx = std::log(p.phi - q.phi_S[m]);
-    const double rS = (std::log(p.S.value) - (std::log(q.A[m] * q.c_S) + q.beta * lx)) / (p.S.error / p.S.value);
-    const double rP = (std::log(p.P.value) - (std::log(q.c_P) + q.beta * lx)) / (p.P.error / p.P.value);
-    f.chi2 += rS * rS + rP * rP;
-    n += 2;
-    if (D.has_Z[m] && z_usable(p)) {
-      const double rZ = (p.Z.value - q.Z_c[m] - q.d * std::exp(q.zeta * lx)) / p.Z.error;
-      f.chi2 += rZ * rZ;
-      ++n;
-    }
+    const SolidPointModel pm = model_of(D, i);
+    const int k = z_used(D, i) ? 3 : 2;
+    double r[3] = {0, 0, 0};
+    pm.residuals(&q.phi_S[m], &q.A[m], &q.c_S, &q.beta, &q.c_P, &q.Z_c[m], &q.d, &q.zeta, k, r);
+    for (int j = 0; j < k; ++j) f.chi2 += r[j] * r[j];
+    n += k;
   }
   f.ndf = n - free_params;
   return f;
 }
 
+// Residual bootstrap around the fitted model, whole points: point i gets the model plus the
+// raw normalised residuals (S, P and Z together) of a point j drawn with replacement.
+std::vector<std::vector<double>> residual_bootstrap(const Data& D, const Params& best, const SolidCollapseOptions& o) {
+  const std::size_t n = D.pts.size();
+  std::vector<std::array<double, 3>> e(n);
+  std::vector<int> dims(n);
+  std::vector<std::size_t> with_Z;
+  for (std::size_t i = 0; i < n; ++i) {
+    e[i] = raw_residuals(D, best, i, dims[i]);
+    if (dims[i] == 3) with_Z.push_back(i);
+  }
+  std::mt19937_64 rng(o.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+  std::uniform_int_distribution<std::size_t> pickZ(0, with_Z.empty() ? 0 : with_Z.size() - 1);
+  std::vector<std::vector<double>> reps;
+  for (int b = 0; b < o.bootstrap; ++b) {
+    Data R = D;
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& p = R.pts[i];
+      const std::size_t j = pick(rng);
+      const double relS = p.S.error / p.S.value, relP = p.P.error / p.P.value;
+      // model = data - residual * sigma; replicate = model + residual_j * sigma
+      p.S.value *= std::exp((e[j][0] - e[i][0]) * relS), p.S.error = relS * p.S.value;
+      p.P.value *= std::exp((e[j][1] - e[i][1]) * relP), p.P.error = relP * p.P.value;
+      if (dims[i] == 3) p.Z.value += ((dims[j] == 3 ? e[j][2] : e[with_Z[pickZ(rng)]][2]) - e[i][2]) * p.Z.error;
+    }
+    Solved r = solve(R, best, o, false);
+    if (!r.converged) continue;
+    std::vector<double> v;
+    for (double* x : blocks_of(r.q)) v.push_back(*x);
+    reps.push_back(v);
+  }
+  return reps;
+}
+
 }  // namespace
 
-std::vector<SolidPoint> solid_points(const std::vector<FlowCurve>& curves, double s_threshold) {
-  std::vector<SolidPoint> out;
+SolidSelection select_solid_points(const std::vector<FlowCurve>& curves, double s_threshold) {
+  SolidSelection out;
   for (const auto& c : curves) {
-    if (c.branch != Branch::solid || !jammed_at_lowest_rate(c, s_threshold)) continue;
+    if (c.branch == Branch::liquid || c.points.empty()) continue;
     const auto& p = c.points.front();
-    out.push_back({c.mu, c.phi, p.S, p.P, p.Z});
+    JammedTest t;
+    if (c.branch == Branch::solid) t = {jammed_at_lowest_rate(c, s_threshold), "solid branch not jammed at its smallest rate"};
+    else t = jammed_state(c, s_threshold);
+    if (t.jammed) out.points.push_back({c.mu, c.phi, p.S, p.P, p.Z});
+    else out.excluded.push_back({c.mu, c.phi, p.rate, c.branch, "not jammed: " + t.why});
   }
   return out;
+}
+
+std::vector<SolidPoint> solid_points(const std::vector<FlowCurve>& curves, double s_threshold) {
+  return select_solid_points(curves, s_threshold).points;
 }
 
 SolidCollapseFit fit_solid_collapse(std::vector<SolidPoint> points, const SolidCollapseOptions& o) {
@@ -286,29 +368,32 @@ SolidCollapseFit fit_solid_collapse(std::vector<SolidPoint> points, const SolidC
     fit.failure = "the solid-branch fit did not converge";
     return fit;
   }
+  {  // S, P, Z of one window are correlated: estimate it from the residuals, refit whitened.
+    std::vector<std::array<double, 3>> e;
+    std::vector<int> dims;
+    for (std::size_t i = 0; i < D.pts.size(); ++i) {
+      int k = 2;
+      e.push_back(raw_residuals(D, best.q, i, k));
+      dims.push_back(k);
+    }
+    D.R = detail::residual_correlation(e, dims);
+    const int ndf = std::accumulate(dims.begin(), dims.end(), 0) - free_parameters(D, o);
+    D.scale = detail::residual_scale(e, dims, ndf);
+    const detail::Mat3 C = detail::scaled(D.R, D.scale);
+    D.W3 = detail::whitening(C, 3), D.W2 = detail::whitening(C, 2);
+    best = solve(D, best.q, o, true);
+    if (!best.converged) {
+      fit.failure = "the solid-branch fit did not converge";
+      return fit;
+    }
+  }
   if (!best.errors) {
     fit.failure = "the solid-branch covariance is rank deficient: the data do not determine every parameter";
     return fit;
   }
-  // Bootstrap, parametric over points.
+  // Residual bootstrap around the fitted model, whole points at a time.
   std::vector<std::vector<double>> reps;
-  if (o.bootstrap > 1) {
-    std::mt19937_64 rng(o.seed);
-    std::normal_distribution<double> g(0.0, 1.0);
-    for (int b = 0; b < o.bootstrap; ++b) {
-      Data R = D;
-      for (auto& p : R.pts) {
-        p.S.value *= std::exp(g(rng) * p.S.error / p.S.value);
-        p.P.value *= std::exp(g(rng) * p.P.error / p.P.value);
-        if (z_usable(p)) p.Z.value += g(rng) * p.Z.error;
-      }
-      Solved r = solve(R, best.q, o, false);
-      if (!r.converged) continue;
-      std::vector<double> v;
-      for (double* x : blocks_of(r.q)) v.push_back(*x);
-      reps.push_back(v);
-    }
-  }
+  if (o.bootstrap > 1) reps = residual_bootstrap(D, best.q, o);
   Params& q = best.q;
   auto blocks = blocks_of(q);
   auto est = [&](std::size_t k) {
@@ -353,6 +438,22 @@ SolidCollapseFit fit_solid_collapse(std::vector<SolidPoint> points, const SolidC
     else ++free_params;
   }
   fit.quality = chi2_of(D, q, free_params);
+  fit.residual_correlation = {D.R[1], D.R[2], D.R[5]};
+  {  // reduced chi^2 > 1: every covariance error scaled by sqrt(chi^2 / ndf) (MODEL.md 6)
+    std::vector<Estimate*> all = {&fit.c_S, &fit.c_P, &fit.beta};
+    if (fit.d) all.push_back(&*fit.d);
+    if (fit.zeta) all.push_back(&*fit.zeta);
+    for (auto& pm : fit.per_mu) {
+      all.push_back(&pm.phi_S);
+      if (pm.A) all.push_back(&*pm.A);
+      if (pm.Z_c) all.push_back(&*pm.Z_c);
+    }
+    detail::scale_errors(fit.quality, all);
+  }
+  fit.quality.chi2 = raw_chi2(D, q);
+  fit.quality.residual_scale = D.scale;
+  for (std::size_t m = 0; m < M; ++m)
+    if (!fit.per_mu[m].phi_S.fixed) detail::mark_edge(fit.per_mu[m].phi_S, D.min_phi[m]);
   fit.points = D.pts;
 
   if (M > 1) {  // collapse quality of each scaling form, one curve per mu

@@ -37,8 +37,12 @@ void register_fit(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--tie-phi-s0", a->options.tie_phi_S0, "hold phi_S(0) = phi_C(0), as the paper does");
   sub->add_option("--liquid-max-rate", a->options.liquid_max_rate,
-                  "use liquid-branch points up to this shear rate in the Bagnold collapse")
+                  "use every flowing liquid-branch point up to this shear rate in the Bagnold collapse "
+                  "(overrides the automatic Bagnold-regime selection)")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--bagnold-tolerance", a->options.bagnold_tolerance,
+                  "a liquid point is in the Bagnold regime when |d ln S / d ln rate - 2| <= this + 2 errors")
+      ->capture_default_str()->check(CLI::PositiveNumber);
   sub->add_option("--min-points", a->options.min_points_per_mu, "points per mu a collapse needs")
       ->capture_default_str()->check(CLI::Range(2, 1000));
   sub->add_flag("--from-series", a->options.read.from_series,
@@ -73,7 +77,9 @@ void register_fit(CLI::App& app) {
       for (const auto& [file, why] : r.skipped) fmt::print("  skipped {}: {}\n", file, why);
       for (const auto& m : r.per_mu) {
         auto show = [](const std::optional<Estimate>& e) {
-          return e ? fmt::format("{:.4f}({:.0f}){}", e->value, 1e4 * e->error, e->fixed ? " held" : "") : std::string("-");
+          return e ? fmt::format("{:.4f}({:.0f}){}{}", e->value, 1e4 * e->error, e->fixed ? " held" : "",
+                                 e->at_edge ? " at data edge" : "")
+                   : std::string("-");
         };
         fmt::print("  mu = {:g}: phi_C {}  phi_S {}  phi_L {}\n", m.mu, show(m.phi_C), show(m.phi_S), show(m.phi_L));
       }

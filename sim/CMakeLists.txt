@@ -15,7 +15,7 @@ target_compile_definitions(granular_sim PUBLIC
   GRANULAR_VERSION="${PROJECT_VERSION}" GRANULAR_GIT_COMMIT="${GRANULAR_GIT_COMMIT}"
   GRANULAR_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
   GRANULAR_BUILD_TYPE="${CMAKE_BUILD_TYPE}")
-target_link_libraries(granular_sim PUBLIC granular_h5md OpenMP::OpenMP_CXX PkgConfig::TOMLPP fmt::fmt)
+target_link_libraries(granular_sim PUBLIC granular_h5md granular_stats OpenMP::OpenMP_CXX PkgConfig::TOMLPP fmt::fmt)
 # The vectorised loops (contact block, SLLOD passes): sqrt without errno, no fused multiply-adds,
 # and no FP traps (so both sides of a select may be computed; no value changes), so their clones
 # for wider vector units give the bits of the scalar code (see contact/contact_block.cpp).

@@ -64,6 +64,8 @@ std::vector<KeySpec> make_keys() {
       real("protocol", "shear_rate", "1e-4", 0, 1, false, false, "sqrt(k_n/m)", "shear rate of SL"),
       real("protocol", "strain", "1.0", 0, 1e7, false, false, "", "total strain to run (SL, QS, SC)"),
       integer("protocol", "steps", 0, 0, 9.2e18, "", "if > 0: run this many steps instead of `strain` (also for shear_rate = 0)"),
+      text("protocol", "branch", "unknown", {"unknown", "solid", "liquid"},
+           "SL, SC: the branch of this run's state when the user knows it (`granular fit`: solid or liquid collapse)"),
       real("protocol", "warmup_strain", "0.2", 0, 1e7, false, false, "", "strain at the start not used for averages"),
       integer("protocol", "warmup_steps", 0, 0, 9.2e18, "steps", "SC: steps at the start not used for averages (with warmup_strain when run by strain)"),
       real("protocol", "strain_step", "1e-6", 0, 1, true, false, "", "QS: affine strain per step"),

@@ -207,8 +207,8 @@ double RunDriver::particle_steps_per_second() const {
 SummaryStats RunDriver::summarize(double from_strain, std::int64_t from_step) const {
   SummaryStats s;
   const std::size_t cs = column("shear_stress"), cp = column("pressure"), cz = column("coordination_number"),
-                    ct = column("temperature"), cg = column("strain");
-  std::vector<double> S, P, Z, T;
+                    cr = column("coordination_number_nonrattler"), ct = column("temperature"), cg = column("strain");
+  std::vector<double> S, P, Z, Zr, T;
   bool first = true;
   for (const auto& r : rows_) {
     if (r.values[cg] < from_strain || r.step < from_step) continue;
@@ -218,40 +218,49 @@ SummaryStats RunDriver::summarize(double from_strain, std::int64_t from_step) co
     S.push_back(r.values[cs]);
     P.push_back(r.values[cp]);
     Z.push_back(r.values[cz]);
+    Zr.push_back(r.values[cr]);
     T.push_back(r.values[ct]);
   }
-  auto bs = block_average(S), bp = block_average(P), bz = block_average(Z), bt = block_average(T);
-  s.S_mean = bs.mean;
-  s.S_err = bs.stderr_;
-  s.P_mean = bp.mean;
-  s.P_err = bp.stderr_;
-  s.Z_mean = bz.mean;
-  s.Z_err = bz.stderr_;
-  s.T_mean = bt.mean;
-  s.T_err = bt.stderr_;
+  // One block-average rule for the summary and `granular fit` (stats/block_average.hpp).
+  auto bs = block_average(S), bp = block_average(P), bz = block_average(Z), br = block_average(Zr),
+       bt = block_average(T);
+  s.S_mean = bs.mean, s.S_err = bs.stderr_;
+  s.P_mean = bp.mean, s.P_err = bp.stderr_;
+  s.Z_mean = bz.mean, s.Z_err = bz.stderr_;
+  s.Z_nonrattler_mean = br.mean, s.Z_nonrattler_err = br.stderr_;
+  s.T_mean = bt.mean, s.T_err = bt.stderr_;
   s.block_size = bs.block_size;
+  s.converged = bs.converged;
   s.rows = S.size();
   return s;
 }
 
 void RunDriver::finish(const SummaryStats& s, const std::map<std::string, double>& extra) {
   final_speed_ = particle_steps_per_second();  // the steps' own speed: before the last checkpoint's write
-  std::map<std::string, double> a = {{"S_mean", s.S_mean},
-                                     {"S_err", s.S_err},
-                                     {"P_mean", s.P_mean},
-                                     {"P_err", s.P_err},
-                                     {"Z_mean", s.Z_mean},
-                                     {"Z_err", s.Z_err},
-                                     {"T_mean", s.T_mean},
-                                     {"T_err", s.T_err},
-                                     {"window_strain_begin", s.window_strain_begin},
-                                     {"window_strain_end", s.window_strain_end},
-                                     {"block_size", double(s.block_size)},
-                                     {"rows", double(s.rows)},
+  std::map<std::string, double> a = {{"rows", double(s.rows)},
                                      {"steps", double(sim_->step)},
                                      {"particle_steps_per_second", final_speed_},
                                      {"energy_balance_residual", energy_imbalance_},
                                      {"completed", 1.0}};
+  if (s.rows == 0) {
+    // Shorter than its warm-up: no window to average, so no means at all (not S = 0 +- 0).
+    a["no_measuring_window"] = 1.0;
+  } else {
+    a.insert({{"S_mean", s.S_mean},
+              {"S_err", s.S_err},
+              {"P_mean", s.P_mean},
+              {"P_err", s.P_err},
+              {"Z_mean", s.Z_mean},
+              {"Z_err", s.Z_err},
+              {"Z_nonrattler_mean", s.Z_nonrattler_mean},
+              {"Z_nonrattler_err", s.Z_nonrattler_err},
+              {"T_mean", s.T_mean},
+              {"T_err", s.T_err},
+              {"window_strain_begin", s.window_strain_begin},
+              {"window_strain_end", s.window_strain_end},
+              {"block_size", double(s.block_size)},
+              {"block_average_converged", s.converged ? 1.0 : 0.0}});
+  }
   for (const auto& [k, v] : extra) a[k] = v;
   writer_->set_attrs("summary", a);
   commit_checkpoint(true);
@@ -261,10 +270,17 @@ void RunDriver::finish(const SummaryStats& s, const std::map<std::string, double
 void RunDriver::print_summary(const SummaryStats& s) const {
   fmt::print("granular: {} done: N = {}, phi = {}, mu = {}, steps = {}\n", options_.output,
              config_.system.N, config_.system.phi, config_.contact.mu, sim_->step);
-  fmt::print("  window strain [{:.4g}, {:.4g}], {} rows, block size {}\n", s.window_strain_begin,
-             s.window_strain_end, s.rows, s.block_size);
-  fmt::print("  S = {:.6g} +- {:.2g}\n  P = {:.6g} +- {:.2g}\n  Z = {:.6g} +- {:.2g}\n  T = {:.6g} +- {:.2g}\n",
-             s.S_mean, s.S_err, s.P_mean, s.P_err, s.Z_mean, s.Z_err, s.T_mean, s.T_err);
+  if (s.rows == 0) {
+    fmt::print("  no measuring window: the run ended before its warm-up (warmup_strain) was over; "
+               "no S, P, Z, T are reported\n");
+  } else {
+    fmt::print("  window strain [{:.4g}, {:.4g}], {} rows, block size {}{}\n", s.window_strain_begin,
+               s.window_strain_end, s.rows, s.block_size, s.converged ? "" : " (no plateau: error may be low)");
+    fmt::print("  S = {:.6g} +- {:.2g}\n  P = {:.6g} +- {:.2g}\n  Z = {:.6g} +- {:.2g} (without rattlers {:.6g} +- {:.2g})\n"
+               "  T = {:.6g} +- {:.2g}\n",
+               s.S_mean, s.S_err, s.P_mean, s.P_err, s.Z_mean, s.Z_err, s.Z_nonrattler_mean, s.Z_nonrattler_err,
+               s.T_mean, s.T_err);
+  }
   fmt::print("  speed: {:.4g} particle-steps/s\n", final_speed_ > 0 ? final_speed_ : particle_steps_per_second());
 }
 
