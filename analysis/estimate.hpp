@@ -46,7 +46,13 @@ struct FitQuality {
   std::array<double, 3> residual_scale{1, 1, 1};
   double reduced_chi2() const { return ndf > 0 ? chi2 / ndf : 0.0; }
   // The factor the errors of this fit get: sqrt(chi^2 / ndf) where it exceeds 1.
-  double scale_needed() const { return ndf > 0 && chi2 > ndf ? std::sqrt(chi2 / ndf) : 1.0; }
+  // With an estimated scale a one-error interval is a Student-t one: it is widened by
+  // t_ndf(0.8413) ~ 1 + 1/(2 ndf) + 1/(4 ndf^2) (Cornish-Fisher) so that it still holds 68.3%.
+  double scale_needed() const {
+    if (!(ndf > 0 && chi2 > ndf)) return 1.0;
+    const double n = ndf;
+    return std::sqrt(chi2 / n) * (1 + 1 / (2 * n) + 1 / (4 * n * n));
+  }
 };
 
 // A quantity the data cannot determine: absent from the results, with the reason why.

@@ -1,5 +1,7 @@
 #include "analysis/fit_support.hpp"
 
+#include <Eigen/Dense>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -120,15 +122,34 @@ Mat3 residual_correlation(const std::vector<std::array<double, 3>>& e, const std
   return R;
 }
 
-std::array<double, 3> residual_scale(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims, int ndf) {
+std::vector<double> hat_diagonal(ceres::Problem& problem) {
+  ceres::Problem::EvaluateOptions eo;
+  eo.apply_loss_function = false;
+  std::vector<double*> blocks;
+  problem.GetParameterBlocks(&blocks);
+  std::erase_if(blocks, [&](double* b) { return problem.IsParameterBlockConstant(b); });
+  eo.parameter_blocks = blocks;
+  ceres::CRSMatrix J;
+  double cost = 0;
+  if (!problem.Evaluate(eo, &cost, nullptr, nullptr, &J)) return {};
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(J.num_rows, J.num_cols);
+  for (int r = 0; r < J.num_rows; ++r)
+    for (int k = J.rows[r]; k < J.rows[r + 1]; ++k) A(r, J.cols[k]) = J.values[k];
+  const Eigen::MatrixXd P = (A.transpose() * A).completeOrthogonalDecomposition().pseudoInverse();
+  std::vector<double> h(std::size_t(J.num_rows));
+  for (int r = 0; r < J.num_rows; ++r) h[std::size_t(r)] = A.row(r) * P * A.row(r).transpose();
+  return h;
+}
+
+std::array<double, 3> residual_scale(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims,
+                                     const std::vector<double>& hat) {
   std::array<double, 3> ss{0, 0, 0}, n{0, 0, 0};
-  double total = 0;
+  std::size_t row = 0;
   for (std::size_t i = 0; i < e.size(); ++i)
-    for (int a = 0; a < dims[i]; ++a) ss[a] += e[i][a] * e[i][a], n[a] += 1, total += 1;
+    for (int a = 0; a < dims[i]; ++a, ++row) ss[a] += e[i][a] * e[i][a], n[a] += 1 - (row < hat.size() ? hat[row] : 0.0);
   std::array<double, 3> s{1, 1, 1};
-  if (ndf <= 0) return s;
-  for (int a = 0; a < 3; ++a)
-    if (n[a] > 0) s[a] = std::max(1.0, std::sqrt(ss[a] / n[a] * total / double(ndf)));
+  for (int a = 0; a < 3; ++a)  // estimated scatter: widened to a Student-t interval (estimate.hpp)
+    if (n[a] > 0.5 && ss[a] > n[a]) s[a] = std::sqrt(ss[a] / n[a]) * (1 + 1 / (2 * n[a]) + 1 / (4 * n[a] * n[a]));
   return s;
 }
 

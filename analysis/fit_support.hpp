@@ -50,9 +50,14 @@ Mat3 whitening(const Mat3& R, int k);
 // The correlations of the normalised residual vectors e (each with `dims` of 2 or 3 valid
 // entries), |rho| capped at 0.95; zero where fewer than `min_pairs` pairs exist.
 Mat3 residual_correlation(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims, int min_pairs = 6);
-// Per observable, max(1, sqrt(sum e_a^2 / n_a * n / ndf)): the residual scatter where it exceeds
-// the attached errors (n, ndf of the whole fit).
-std::array<double, 3> residual_scale(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims, int ndf);
+// Diagonal of the hat matrix J (J^T J)^+ J^T at the current parameters (without the loss), one
+// entry per residual row in the order the blocks were added: the leverage of each residual.
+std::vector<double> hat_diagonal(ceres::Problem& problem);
+// Per observable a, max(1, sqrt(sum e_a^2 / (n_a - sum of a's leverages))): the residual scatter
+// where it exceeds the attached errors, each observable with its own degrees of freedom.
+// `hat`: leverages in the order of the rows of e (dims[i] rows for point i).
+std::array<double, 3> residual_scale(const std::vector<std::array<double, 3>>& e, const std::vector<int>& dims,
+                                     const std::vector<double>& hat);
 // Covariance diag(s) R diag(s).
 Mat3 scaled(const Mat3& R, const std::array<double, 3>& s);
 

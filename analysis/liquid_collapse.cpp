@@ -95,6 +95,7 @@ struct Solved {
   Params q;
   std::optional<std::vector<double>> errors;
   std::vector<bool> at_bound;
+  std::vector<double> hat;  // leverage of each residual row (with_errors only)
   bool converged = false;
 };
 
@@ -126,6 +127,7 @@ Solved solve(const Data& D, Params start, const LiquidCollapseOptions& o, bool w
   ceres::Solve(detail::solver_options(), &problem, &summary);
   s.converged = summary.IsSolutionUsable();
   if (with_errors) {
+    s.hat = detail::hat_diagonal(problem);
     s.errors = detail::standard_errors(problem, blocks_of(q));
     for (double* b : blocks_of(q)) s.at_bound.push_back(!problem.IsParameterBlockConstant(b) && detail::at_bound(problem, b));
   }
@@ -235,7 +237,7 @@ LiquidSelection select_liquid_points(const std::vector<FlowCurve>& curves, const
 }
 
 std::vector<LiquidPoint> liquid_points(const std::vector<FlowCurve>& curves, double s_threshold, double max_rate) {
-  return select_liquid_points(curves, {s_threshold, 0.25, max_rate}).points;
+  return select_liquid_points(curves, {s_threshold, 0.1, max_rate}).points;
 }
 
 LiquidCollapseFit fit_liquid_collapse(std::vector<LiquidPoint> points, const LiquidCollapseOptions& o) {
@@ -289,9 +291,7 @@ LiquidCollapseFit fit_liquid_collapse(std::vector<LiquidPoint> points, const Liq
       e.push_back({r[0], r[1], 0.0});
     }
     D.R = detail::residual_correlation(e, std::vector<int>(e.size(), 2));
-    const int M = int(D.mus.size());
-    const int ndf = 2 * int(D.pts.size()) - (3 * M - 2 + 2 + (o.fixed_lambda ? 0 : 1));
-    D.scale = detail::residual_scale(e, std::vector<int>(e.size(), 2), ndf);
+    D.scale = detail::residual_scale(e, std::vector<int>(e.size(), 2), best.hat);
     D.W = detail::whitening(detail::scaled(D.R, D.scale), 2);
     best = solve(D, best.q, o, true);
     if (!best.converged) {

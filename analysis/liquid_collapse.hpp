@@ -34,7 +34,7 @@ struct LiquidCollapseOptions : FitOptions {
 // test: then every point up to that rate is used, as the user asked.
 struct BagnoldSelectionOptions {
   double s_threshold = 1e-7;
-  double tolerance = 0.25;
+  double tolerance = 0.1;
   double max_rate = std::numeric_limits<double>::infinity();
 };
 

@@ -21,7 +21,7 @@ struct AnalysisOptions {
   double alpha_threshold = 0.1;   // alpha_th of the hysteretic region
   bool tie_phi_S0 = false;        // hold phi_S(0) = phi_C(0), as the paper does
   double liquid_max_rate = std::numeric_limits<double>::infinity();  // finite: overrides the Bagnold test
-  double bagnold_tolerance = 0.25;  // |d ln S / d ln rate - 2| allowed beyond 2 errors (liquid_collapse.hpp)
+  double bagnold_tolerance = 0.1;  // |d ln S / d ln rate - 2| allowed beyond 2 errors (liquid_collapse.hpp)
   int min_points_per_mu = 3;
   FitOptions fit;                 // loss, bootstrap replicates, seed
   ReadOptions read;

@@ -71,15 +71,6 @@ struct Data {
   std::array<double, 3> scale{1, 1, 1};  // the first pass's residual scatter of S, P, Z where > 1
 };
 
-// Free parameters of the fit (for ndf).
-int free_parameters(const Data& D, const SolidCollapseOptions& o) {
-  const int M = int(D.mus.size());
-  int n = M - (D.tied ? 1 : 0) + (M - 1) + 2 + (o.fixed_beta ? 0 : 1);
-  for (bool z : D.has_Z) n += z ? 1 : 0;
-  if (D.any_Z) n += 1 + (o.fixed_zeta ? 0 : 1);
-  return n;
-}
-
 bool z_used(const Data& D, std::size_t i);
 SolidPointModel model_of(const Data& D, std::size_t i) {
   const auto& p = D.pts[i];
@@ -145,6 +136,7 @@ struct Solved {
   Params q;
   std::optional<std::vector<double>> errors;  // in the order of `blocks`
   std::vector<bool> at_bound;
+  std::vector<double> hat;  // leverage of each residual row (with_errors only)
   bool converged = false;
 };
 
@@ -202,6 +194,7 @@ Solved solve(const Data& D, Params start, const SolidCollapseOptions& o, bool wi
   ceres::Solve(detail::solver_options(), &problem, &summary);
   s.converged = summary.IsSolutionUsable();
   if (with_errors) {
+    s.hat = detail::hat_diagonal(problem);
     std::vector<double*> used;
     for (double* b : blocks_of(q))
       if (problem.HasParameterBlock(b)) used.push_back(b);
@@ -377,8 +370,7 @@ SolidCollapseFit fit_solid_collapse(std::vector<SolidPoint> points, const SolidC
       dims.push_back(k);
     }
     D.R = detail::residual_correlation(e, dims);
-    const int ndf = std::accumulate(dims.begin(), dims.end(), 0) - free_parameters(D, o);
-    D.scale = detail::residual_scale(e, dims, ndf);
+    D.scale = detail::residual_scale(e, dims, best.hat);
     const detail::Mat3 C = detail::scaled(D.R, D.scale);
     D.W3 = detail::whitening(C, 3), D.W2 = detail::whitening(C, 2);
     best = solve(D, best.q, o, true);

@@ -33,7 +33,10 @@ inline void write_summary_run(const std::string& path, const h5md::FileHeader& h
 }
 
 inline std::map<std::string, double> summary(double S, double S_err, double P, double P_err, double Z = 0, double Z_err = 0) {
-  return {{"S_mean", S}, {"S_err", S_err}, {"P_mean", P}, {"P_err", P_err}, {"Z_mean", Z}, {"Z_err", Z_err},
+  // Z planted as the coordination number without rattlers (what the fits read, MODEL.md 6);
+  // Z_mean, which counts rattlers, gets a different value that no fit may use.
+  return {{"S_mean", S}, {"S_err", S_err}, {"P_mean", P}, {"P_err", P_err}, {"Z_mean", Z + 0.7}, {"Z_err", Z_err},
+          {"Z_nonrattler_mean", Z}, {"Z_nonrattler_err", Z_err},
           {"T_mean", 0}, {"T_err", 0}, {"block_size", 16}, {"completed", 1}};
 }
 
@@ -49,7 +52,8 @@ inline void write_sweep_run(const std::string& path, const h5md::FileHeader& h, 
   for (const auto& r : rows) {
     c["branch"].push_back(r.branch), c["index"].push_back(k++), c["shear_rate"].push_back(r.rate);
     c["S"].push_back(r.S), c["S_err"].push_back(r.S_err), c["P"].push_back(r.P), c["P_err"].push_back(r.P_err);
-    c["Z"].push_back(r.Z), c["Z_err"].push_back(r.Z_err), c["T"].push_back(0), c["T_err"].push_back(0);
+    c["Z"].push_back(r.Z + 0.7), c["Z_err"].push_back(r.Z_err), c["T"].push_back(0), c["T_err"].push_back(0);  // with rattlers
+    c["Z_nonrattler"].push_back(r.Z), c["Z_nonrattler_err"].push_back(r.Z_err);
     c["strain_begin"].push_back(0), c["strain_end"].push_back(1), c["frame"].push_back(0), c["block_size"].push_back(8);
   }
   h5md::Writer w(path, h);

@@ -55,3 +55,18 @@ TEST(BlockAverage, ErrorsCoverTheTrueMeanAtTheNominalRate) {
 }
 
 TEST(BlockAverage, RefusesTooFewValues) { EXPECT_THROW(block_average({1.0}), std::invalid_argument); }
+
+// Issue 23 item 7: the run summary (sim/observe/block_average.hpp) and `granular fit` use the
+// one rule: the same series gives the same mean, error and block size in both.
+#include "sim/observe/block_average.hpp"
+TEST(BlockAverage, TheRunSummaryAndTheFitAgree) {
+  for (double a : {0.0, 0.5, 0.9, 0.99}) {
+    std::mt19937_64 rng(17);
+    const auto x = ar1(5000, a, rng);
+    const auto fit = block_average(x);
+    const auto run = granular::block_average(x);
+    EXPECT_EQ(run.mean, fit.mean) << a;
+    EXPECT_EQ(run.stderr_, fit.error) << a;
+    EXPECT_EQ(run.block_size, fit.block_size) << a;
+  }
+}

@@ -37,13 +37,30 @@ TEST(Hysteresis, AreaOfAPlantedLoopIsAnalytic) {
   EXPECT_TRUE(h.area->hysteretic);
 }
 
-TEST(Hysteresis, NoLoopMeansZeroArea) {
+// Branches that cross in the middle of the G range, log10 S_- - log10 S_+ = 0.3 (G - G_mid):
+// the signed areas cancel, alpha = 0 (an |S_+ - S_-| or a missing half would not give 0).
+TEST(Hysteresis, CrossingBranchesCancelToZeroArea) {
   auto s = branch(Branch::solid, 0.01, nullptr);
   auto l = s;
   l.branch = Branch::liquid;
+  const double Gmid = 0.5 * (std::log10(s.points.front().rate) + std::log10(s.points.back().rate));
+  for (auto& p : l.points) p.S.value *= std::pow(10.0, 0.3 * (std::log10(p.rate) - Gmid));
   auto h = hysteresis_area(s, l);
   ASSERT_TRUE(h.area);
-  EXPECT_NEAR(h.area->alpha.value, 0.0, 1e-12);
+  EXPECT_NEAR(h.area->alpha.value, 0.0, 1e-9);
+  EXPECT_FALSE(h.area->hysteretic);
+}
+
+// The liquid branch above the solid one, S_- = 2 S_+: alpha = -log10(2) (G_2 - G_1) < 0, so
+// the sign follows the definition (S_+ from the decreasing process) and is not hysteretic.
+TEST(Hysteresis, LiquidAboveSolidGivesANegativeArea) {
+  auto s = branch(Branch::solid, 0.01, nullptr);
+  auto l = s;
+  l.branch = Branch::liquid;
+  for (auto& p : l.points) p.S.value *= 2.0;
+  auto h = hysteresis_area(s, l);
+  ASSERT_TRUE(h.area);
+  EXPECT_NEAR(h.area->alpha.value, -std::log10(2.0) * 2.0, 1e-9);
   EXPECT_FALSE(h.area->hysteretic);
 }
 

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "analysis/liquid_collapse.hpp"
 #include "synthetic.hpp"
 
@@ -75,4 +77,62 @@ TEST(LiquidCollapse, OnePhiPerMuIsAMessageNotANumber) {
   ASSERT_TRUE(fit.failure);
   ASSERT_FALSE(fit.not_fitted.empty());
   EXPECT_NE(fit.not_fitted[0].reason.find("2 or more phi"), std::string::npos);
+}
+
+namespace {
+// Flow curves that leave the Bagnold regime at fast rates: S = B C rate^2 y^-4 / (1 + rate / r_c),
+// r_c = 0.3 y^2 (the closer to phi_L, the earlier the crossover), rates 10^-6.5 .. 10^-3.
+std::vector<FlowCurve> crossover_curves(double rel, std::mt19937_64& rng) {
+  std::normal_distribution<double> g(0, 1);
+  std::vector<FlowCurve> out;
+  const double mus[] = {0.0, 1.0}, phi_L[] = {0.845, 0.81}, B[] = {1.0, 3.0};
+  for (int m = 0; m < 2; ++m)
+    for (double y : {0.01, 0.02, 0.035, 0.05, 0.08}) {
+      FlowCurve c;
+      c.mu = mus[m], c.phi = phi_L[m] - y, c.branch = Branch::liquid;
+      for (int k = 0; k <= 14; ++k) {
+        StatePoint p;
+        p.mu = c.mu, p.phi = c.phi, p.branch = c.branch, p.rate = std::pow(10.0, -6.5 + 0.25 * k);
+        const double base = p.rate * p.rate * std::pow(y, -4.0) / (1 + p.rate / (0.3 * y * y));
+        const double S = B[m] * 2e-3 * base * std::exp(rel * g(rng)), P = B[m] * 6e-3 * base * std::exp(rel * g(rng));
+        p.S = {S, rel * S}, p.P = {P, rel * P};
+        c.points.push_back(p);
+      }
+      out.push_back(c);
+    }
+  return out;
+}
+}  // namespace
+
+// Issue 23 item 3: only the Bagnold regime enters. With every point (the old rule) the rate^2
+// law misfits; the automatic selection recovers the planted lambda = 4 with chi^2 / ndf ~ 1
+// and reports every fast point it left out; --liquid-max-rate still overrides the test.
+TEST(LiquidCollapse, OnlyTheBagnoldRegimeEnters) {
+  std::mt19937_64 rng(5);
+  const auto curves = crossover_curves(0.01, rng);
+  LiquidCollapseOptions o;
+  o.bootstrap = 0;
+  const auto sel = select_liquid_points(curves, {});
+  ASSERT_FALSE(sel.excluded.empty());
+  for (const auto& x : sel.excluded) {
+    EXPECT_GT(x.rate, 0.3 * std::pow(0.845 - x.phi, 2) * 0.05 * (x.mu > 0 ? 0 : 1)) << x.phi << " " << x.rate;
+    EXPECT_NE(x.reason.find("Bagnold"), std::string::npos) << x.reason;
+  }
+  for (const auto& p : sel.points) {  // kept points: within the regime, rate << r_c
+    const double y = (p.mu > 0 ? 0.81 : 0.845) - p.phi;
+    EXPECT_LT(p.rate / (0.3 * y * y), 0.6) << "phi " << p.phi << " rate " << p.rate;
+  }
+  auto fit = fit_liquid_collapse(sel.points, o);
+  ASSERT_FALSE(fit.failure) << *fit.failure;
+  EXPECT_LT(pull(fit.lambda, 4.0), 3.0) << fit.lambda.value << " +- " << fit.lambda.error;
+  EXPECT_LT(std::abs(fit.lambda.value - 4.0), 0.3);
+
+  const auto all = select_liquid_points(curves, {1e-7, 0.1, 1.0});  // override: every rate up to 1
+  EXPECT_TRUE(all.excluded.empty());
+  auto biased = fit_liquid_collapse(all.points, o);
+  ASSERT_FALSE(biased.failure);
+  // The rate^2 law imposed on every rate misfits (reduced chi^2 >> 1) and its errors balloon.
+  EXPECT_GT(biased.quality.reduced_chi2(), 20.0);
+  EXPECT_GT(biased.lambda.error, 5 * fit.lambda.error);
+  EXPECT_LT(fit.quality.reduced_chi2(), biased.quality.reduced_chi2() / 5);
 }

@@ -6,6 +6,7 @@
 // Also: a run shorter than its warm-up has no measuring window, and says so.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fmt/format.h>
 
@@ -67,11 +68,17 @@ TEST(PlainRuns, FiveSingleRateSlRunsGivePhiS0NearTheJammingPoint) {
   ASSERT_EQ(r.per_mu.size(), 1u);
   for (const auto& x : r.solid_excluded) ADD_FAILURE() << "excluded phi " << x.phi << ": " << x.reason;
   ASSERT_TRUE(r.per_mu[0].phi_S) << (r.solid.failure ? *r.solid.failure : "no phi_S");
-  const Estimate phi_S = *r.per_mu[0].phi_S;
+  EXPECT_GT(r.per_mu[0].phi_S->error, 0.0);  // the free-exponent fit: a value with an error bar
+  // The paper's exponents (beta = 1, zeta = 1/2): five points determine phi_S(0) well.
+  ASSERT_FALSE(r.solid_fixed.failure) << *r.solid_fixed.failure;
+  ASSERT_EQ(r.solid_fixed.per_mu.size(), 1u);
+  const Estimate phi_S = r.solid_fixed.per_mu[0].phi_S;
   EXPECT_GT(phi_S.error, 0.0);
-  EXPECT_LT(phi_S.error, 0.01);
+  EXPECT_LT(phi_S.error, 0.005);
+  std::printf("phi_S(0) = %.4f +- %.4f (beta = 1); free exponents %.4f +- %.4f\n", phi_S.value, phi_S.error,
+              r.per_mu[0].phi_S->value, r.per_mu[0].phi_S->error);
   EXPECT_NEAR(phi_S.value, 0.84, 0.01) << "+- " << phi_S.error;
-  EXPECT_FALSE(phi_S.at_edge);
+  EXPECT_FALSE(phi_S.at_edge) << phi_S.value << " +- " << phi_S.error;
 }
 
 TEST(PlainRuns, AnExplicitBranchInTheConfigIsRead) {
@@ -80,7 +87,9 @@ TEST(PlainRuns, AnExplicitBranchInTheConfigIsRead) {
   const RunData d = read_run(dir + "/liq.h5");
   ASSERT_EQ(d.points.size(), 1u);
   EXPECT_EQ(d.points[0].branch, Branch::liquid);
-  EXPECT_GT(d.points[0].Z.value, 0.0);  // Z without rattlers, from the summary
+  h5md::Reader f(dir + "/liq.h5");  // Z is the coordination number without rattlers (MODEL.md 6)
+  EXPECT_EQ(d.points[0].Z.value, f.attrs("summary").at("Z_nonrattler_mean"));
+  EXPECT_NE(d.points[0].Z.value, f.attrs("summary").at("Z_mean"));
 }
 
 TEST(PlainRuns, ARunShorterThanItsWarmupHasNoMeasuringWindow) {

@@ -21,8 +21,10 @@ namespace {
 struct Truth {
   std::vector<double> mu = {0.0, 2.0};
   std::vector<double> phi_C = {0.843, 0.795}, width = {0.003, 0.003};
-  std::vector<double> phi_S = {0.843, 0.780}, A = {1.0, 0.3}, Z_c = {4.0, 3.1};
-  std::vector<double> phi_L = {0.848, 0.810}, B_S = {1.0, 0.25}, B_P = {1.0, 0.25};
+  // A in the paper's printed convention, S / A = Pi_S: friction raises S / P, so A(2) > 1 and
+  // the caption's 0.3 is 1/A (MODEL.md 6).
+  std::vector<double> phi_S = {0.843, 0.780}, A = {1.0, 1.0 / 0.3}, Z_c = {4.0, 3.1};
+  std::vector<double> phi_L = {0.848, 0.810}, B_S = {1.0, 4.0}, B_P = {1.0, 2.0};
   double c_S = 0.08, c_P = 0.35, d = 3.0, C_S = 2e-3, C_P = 6e-3;
   int qs_samples = 8;  // per area fraction
   std::vector<std::vector<double>> sweep_phi = {{0.820, 0.826, 0.832, 0.838, 0.842, 0.847, 0.85, 0.86, 0.87},
@@ -173,6 +175,12 @@ TEST_F(RunFit, WritesFitJsonWithThePlantedNumbersWithinThreeErrors) {
     if (m == 1) {
       EXPECT_LT(pull(e["A"], t.A[1]), 3.0) << e["A"];
       EXPECT_LT(pull(e["B"], t.B_S[1]), 3.0) << e["B"];
+      // The caption's convention and the consistency checks from the data (MODEL.md 6).
+      EXPECT_LT(pull(e["inverse_A"], 0.3), 3.0) << e["inverse_A"];
+      EXPECT_LT(pull(e["A_from_S_over_P"], t.A[1]), 3.0) << e["A_from_S_over_P"];
+      EXPECT_LT(pull(e["inverse_B"], 0.25), 3.0) << e["inverse_B"];
+      EXPECT_LT(pull(e["B_over_B_P"], t.B_S[1] / t.B_P[1]), 3.0) << e["B_over_B_P"];
+      EXPECT_LT(pull(e["B_over_B_P_from_S_over_P"], t.B_S[1] / t.B_P[1]), 3.0) << e["B_over_B_P_from_S_over_P"];
     } else {
       EXPECT_TRUE(e["A"]["fixed"].get<bool>());  // the normalisation A(0) = 1
     }
@@ -196,11 +204,20 @@ TEST_F(RunFit, WritesFitJsonWithThePlantedNumbersWithinThreeErrors) {
   }
   EXPECT_TRUE(loop);
   EXPECT_TRUE(none);
-  // Low-shear limits by SL, QS and SC at (mu, phi) = (2, 0.8).
-  bool three = false;
+  // Low-shear limits by SL, QS and SC at (mu, phi) = (2, 0.8), each with its planted value
+  // (the QS samples' phi is computed, 0.795 + 0.005, and must still meet the others' 0.8).
+  const json* l8 = nullptr;
   for (const auto& l : j["low_shear_limits"])
-    if (l["mu"] == 2.0 && l["phi"] == 0.8) three = l.contains("SL") && l.contains("SC");
-  EXPECT_TRUE(three);
+    if (l["mu"] == 2.0 && std::abs(l["phi"].get<double>() - 0.8) < 1e-9) l8 = &l;
+  ASSERT_TRUE(l8);
+  for (const char* m : {"SL", "QS", "SC"}) ASSERT_TRUE(l8->contains(m)) << m << " missing at (2, 0.8): " << *l8;
+  EXPECT_DOUBLE_EQ((*l8)["SL"]["S"]["value"].get<double>(), 6e-4);
+  EXPECT_DOUBLE_EQ((*l8)["SL"]["rate"].get<double>(), 5e-6);
+  EXPECT_DOUBLE_EQ((*l8)["SC"]["S"]["value"].get<double>(), 1e-7);
+  EXPECT_EQ((*l8)["QS"]["runs"].get<int>(), 4);  // t.qs_samples of this fixture
+  const double qsS = (*l8)["QS"]["S"]["value"].get<double>();  // mean of samples at 2e-5 (jammed) or 3e-9
+  EXPECT_TRUE(qsS >= 3e-9 - 1e-15 && qsS <= 2e-5 + 1e-12) << qsS;
+  EXPECT_NEAR((*l8)["QS"]["P"]["value"].get<double>(), 1e-3, 1e-12);
   EXPECT_FALSE(j["macroscopic_friction"].empty());
 
   std::ifstream md(out + "/report.md");
