@@ -19,3 +19,10 @@ set_property(DIRECTORY PROPERTY LABELS unit analysis)
 add_executable(test_analysis_plain_runs test_plain_runs.cpp)
 target_link_libraries(test_analysis_plain_runs granular_analysis granular_sim granular_test_main)
 gtest_discover_tests(test_analysis_plain_runs PROPERTIES LABELS "unit;analysis")
+
+# docs/VALIDATION.md's tables come from the committed fit.json (docs/validation/tables.py).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME ValidationTables COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_validation_tables.py)
+  set_tests_properties(ValidationTables PROPERTIES LABELS "unit;analysis")
+endif()
