@@ -86,6 +86,21 @@ TEST(LowShear, ThreeMethodsPerStatePoint) {
   EXPECT_EQ(L[0].SC->P.value, 7.9e-3);
 }
 
+// Issue 6/21: the three methods meet at one (mu, phi) even when one file states phi as a
+// computed 0.7 + 0.1 (!= 0.8 in binary) and the others as a typed 0.8.
+TEST(LowShear, MethodsMeetAtOnePhiStatedDifferently) {
+  std::vector<StatePoint> pts(2);
+  pts[0].method = Method::sllod, pts[0].rate = 5e-6, pts[0].S = {1e-3, 1e-5}, pts[0].P = {8e-3, 1e-5};
+  pts[1].method = Method::stress, pts[1].rate = 1e-8, pts[1].S = {1e-7, 1e-9}, pts[1].P = {7.9e-3, 1e-5};
+  for (auto& p : pts) p.mu = 2.0, p.phi = 0.8;
+  std::vector<QsSample> qs(2);
+  for (auto& q : qs) q.mu = 2.0, q.phi = 0.7 + 0.1, q.S = {1e-3, 1e-5}, q.P = {8e-3, 1e-5};
+  ASSERT_NE(qs[0].phi, 0.8);
+  auto L = low_shear_limits(pts, qs);
+  ASSERT_EQ(L.size(), 1u);
+  EXPECT_TRUE(L[0].SL && L[0].QS && L[0].SC);
+}
+
 TEST(MacroscopicFriction, RatioAndPropagatedError) {
   FlowCurve c;
   c.mu = 2.0, c.phi = 0.8, c.branch = Branch::solid;
