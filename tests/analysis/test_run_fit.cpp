@@ -275,6 +275,9 @@ TEST(RunFitDegenerate, AllBelowThresholdAndOneMuGiveReasonsNotNumbers) {
   EXPECT_TRUE(phi_C);
   EXPECT_TRUE(beta);
   EXPECT_TRUE(lambda);
+  // Every "not fitted" says what data would make it fit (issue 23 item 5).
+  for (const auto& n : j["not_fitted"])
+    EXPECT_NE(n["reason"].get<std::string>().find("would fit with: "), std::string::npos) << n;
 }
 
 TEST(RunFitDegenerate, NoRunFilesIsAClearError) {
