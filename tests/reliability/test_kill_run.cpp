@@ -42,12 +42,16 @@ checkpoint_interval = 100
 struct RunFixture {
   fs::path dir;
   std::string config, reference;
-  explicit RunFixture(const std::string& name) {
+  // `snapshot_interval`: the config's 500, or another (0: the first and last frame only).
+  explicit RunFixture(const std::string& name, long snapshot_interval = 500) {
     dir = fs::path(RELIABILITY_WORK_DIR) / name;
     fs::remove_all(dir);
     fs::create_directories(dir);
     config = (dir / "run.toml").string();
-    std::ofstream(config) << kConfig;
+    std::string text = kConfig;
+    const std::string key = "snapshot_interval = 500";
+    text.replace(text.find(key), key.size(), "snapshot_interval = " + std::to_string(snapshot_interval));
+    std::ofstream(config) << text;
     reference = (dir / "reference.h5").string();
   }
   std::vector<std::string> run_args(const std::string& out) const {
@@ -57,8 +61,13 @@ struct RunFixture {
 
 }  // namespace
 
-TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
-  RunFixture f("kill_run");
+// Snapshots held in memory until the next commit (docs/FORMAT.md, "Commits") must not change
+// what a kill leaves: the harness runs with snapshots between commits (20 < 100), sparser
+// than commits (500) and off (0).
+class KillSafety : public ::testing::TestWithParam<long> {};
+
+TEST_P(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
+  RunFixture f("kill_run_snap" + std::to_string(GetParam()), GetParam());
   // The reference counts its commits: the kill points are drawn among them.
   const long commits = count_commits(f.run_args(f.reference), {}, f.dir / "hold");
   ASSERT_GT(commits, 10) << "the run commits every checkpoint_interval steps";
@@ -110,6 +119,9 @@ TEST(KillSafety, RunKilledAtSeededRandomMomentsResumesBitForBit) {
   EXPECT_GE(chains, 1);
   EXPECT_GT(files_checked, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Snapshots, KillSafety, ::testing::Values(500L, 20L, 0L),
+                         [](const auto& p) { return "every" + std::to_string(p.param); });
 
 // SIGTERM, SIGINT and SIGHUP (a closed terminal) finish the current step, write a checkpoint
 // and exit with status 3; the run resumes from exactly that step and ends like the
