@@ -48,16 +48,16 @@ std::string caption(FigureKind k) {
              "constant-rate runs. Colour: phi, dark (low) to light (high). Expect Bagnold scaling S ~ rate^2 at low "
              "phi, a yield stress plateau at high phi, and for mu > 0 the two branches apart in between (hysteresis).";
     case FigureKind::jammed_fraction:
-      return "Jammed fraction f(phi) of the quasi-static samples with its fitted step (paper Figs. 6, 9), one "
+      return "Jammed fraction f(phi) of the quasi-static samples with its fitted step (paper Figs. 6, 10), one "
              "colour per mu; error bars the binomial standard error. phi_C(mu) is where f = 1/2 (dotted line); "
              "expect it to fall as mu grows.";
     case FigureKind::phase_diagram:
-      return "Phase diagram (paper Fig. 8): phi_C(mu), phi_S(mu) and phi_L(mu) with their errors over the "
+      return "Phase diagram (paper Fig. 9): phi_C(mu), phi_S(mu) and phi_L(mu) with their errors over the "
              "hysteresis area alpha (grey scale, white 0) at the measured (mu, phi); the black line encloses the "
              "hysteretic region alpha > alpha_th. Expect phi_S <= phi_C < phi_L, the hysteretic region between "
              "phi_S and phi_C, and all three falling with mu.";
     case FigureKind::solid_collapse:
-      return "Solid-branch collapse (paper Figs. 10, 12): S / A(mu) and P against phi - phi_S(mu), one colour "
+      return "Solid-branch collapse (paper Fig. 8): S / A(mu) and P against phi - phi_S(mu), one colour "
              "per mu, with the fitted power law (dashed). Expect every mu on one line of slope beta near 1.";
     case FigureKind::coordination:
       return "Coordination number on the solid branch (paper Fig. 11): Z - Z_c(mu) against phi - phi_S(mu), "

@@ -8,9 +8,9 @@ namespace granular::figures {
 
 enum class FigureKind {
   flow_curves,      // S(rate) on both branches, one panel per mu (paper Figs. 2-5)
-  jammed_fraction,  // f(phi) with its fitted step (Figs. 6, 9)
-  phase_diagram,    // phi_C, phi_S, phi_L against mu over the alpha map (Fig. 8)
-  solid_collapse,   // S / A and P against phi - phi_S (Figs. 10, 12)
+  jammed_fraction,  // f(phi) with its fitted step (Figs. 6, 10)
+  phase_diagram,    // phi_C, phi_S, phi_L against mu over the alpha map (Fig. 9)
+  solid_collapse,   // S / A and P against phi - phi_S (Fig. 8)
   coordination,     // Z - Z_c against phi - phi_S (Fig. 11)
   liquid_collapse,  // S / (B rate^2) against phi_L - phi (Fig. 12, liquid branch)
   low_shear,        // the three methods' low-shear limits (Fig. 7)

@@ -1,4 +1,4 @@
-// The phase diagram in the paper's form (its Fig. 8): the hysteresis area alpha(mu, phi) as a
+// The phase diagram in the paper's form (its Fig. 9): the hysteresis area alpha(mu, phi) as a
 // grey scale (white 0, black the largest alpha) over the state points that were measured, the
 // region alpha > alpha_th enclosed by PLplot's contour of that grid, and phi_C(mu), phi_S(mu),
 // phi_L(mu) with their error bars (docs/MODEL.md section 6).
