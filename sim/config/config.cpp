@@ -68,7 +68,11 @@ std::vector<KeySpec> make_keys() {
       integer("protocol", "warmup_steps", 0, 0, 9.2e18, "steps", "SC: steps at the start not used for averages (with warmup_strain when run by strain)"),
       real("protocol", "strain_step", "1e-6", 0, 1, true, false, "", "QS: affine strain per step"),
       real("protocol", "energy_threshold", "1e-7", 0, kInf, true, false, "k_n sigma_0^2", "QS: relax until kinetic energy per particle < this"),
-      text("protocol", "relax", "damped", {"damped", "fire"}, "QS: relaxation by the paper's damped dynamics or by FIRE"),
+      text("protocol", "qs_variant", "equilibrium", {"equilibrium", "paper"},
+           "QS: \"equilibrium\": relax each step to force balance (and KE < E_th); \"paper\": the paper's KE test alone"),
+      real("protocol", "force_tolerance", "1e-10", 0, kInf, true, false, "k_n sigma_0",
+           "QS equilibrium: relaxed when every |F_i| and 2|tau_i|/sigma_i is below this"),
+      text("protocol", "relax", "fire", {"damped", "fire"}, "QS: relaxation by the paper's damped dynamics or by FIRE"),
       integer("protocol", "relax_max_steps", 1000000, 1, 1e12, "", "QS: cap on relaxation steps per strain step"),
       real("protocol", "target_stress", "1e-7", 0, kInf, false, false, "k_n/sigma_0", "SC: target shear stress S0"),
       real("protocol", "Q", "1e4", 0, kInf, true, false, "k_n/sigma_0", "SC: relaxation constant of d(rate)/dt = (S0 - S)/Q"),
@@ -123,6 +127,8 @@ RunConfig from_table(const toml::table& t) {
   p.warmup_steps = i("protocol", "warmup_steps");
   p.strain_step = r("protocol", "strain_step");
   p.energy_threshold = r("protocol", "energy_threshold");
+  p.qs_variant = str("protocol", "qs_variant");
+  p.force_tolerance = r("protocol", "force_tolerance");
   p.relax = str("protocol", "relax");
   p.relax_max_steps = i("protocol", "relax_max_steps");
   p.target_stress = r("protocol", "target_stress");

@@ -56,7 +56,12 @@ struct RunConfig {
     double warmup_strain = 0.2;
     std::int64_t warmup_steps = 0;
     double strain_step = 1e-6, energy_threshold = 1e-7;
-    std::string relax = "damped";
+    // QS stop rule (docs/MODEL.md section 4.2): "equilibrium" also asks for force balance,
+    // max_i |F_i| and 2 |tau_i| / sigma_i below force_tolerance; "paper" is the paper's
+    // literal kinetic-energy test alone.
+    std::string qs_variant = "equilibrium";
+    double force_tolerance = 1e-10;
+    std::string relax = "fire";
     std::int64_t relax_max_steps = 1000000;
     double target_stress = 1e-7, Q = 1e4, initial_shear_rate = 1e-5;
     double rate_max = 5e-4, rate_min = 5e-6, step_factor = 1.2589254117941673;

@@ -15,8 +15,8 @@ namespace granular {
 // how many slots one instruction handles, not a bit of the result.
 // update_history is a template parameter: a loop-invariant select on it keeps GCC 12 from
 // vectorising the loop.
-// Without kObserve the rows that only observables read (kVyx, kVxx, kVyy, kElastic) are left
-// unwritten: four stores and their products per slot fewer on the steps between observations.
+// Without kObserve the rows that only observables read (kVxx, kVyy, kElastic, kElasticT) are
+// left unwritten: their stores and products per slot fewer on the steps between observations.
 // Returns the largest |F|^2 of a contact in the block: a maximum over the bit patterns as
 // integers, which order non-negative doubles as their values do and which GCC 12
 // vectorises (a maximum of doubles it does not, without -ffinite-math-only).
@@ -42,6 +42,7 @@ template <bool kUpdateHistory, bool kObserve>
   double* __restrict o_vxx = out + kVxx * kSlotBlock;
   double* __restrict o_vyy = out + kVyy * kSlotBlock;
   double* __restrict o_el = out + kElastic * kSlotBlock;
+  double* __restrict o_elt = out + kElasticT * kSlotBlock;
   double* __restrict o_contact = out + kContact * kSlotBlock;
   double* __restrict o_ut = out + kUtNext * kSlotBlock;
   const double L = in.box.length, off = in.box.offset, inv_L = 1.0 / in.box.length;
@@ -74,19 +75,24 @@ template <bool kUpdateHistory, bool kObserve>
     const double delta = sigma - r;
     const double hn = kn * delta - eta_n * vn;
     const double fn = (clipped & (hn < 0.0)) ? 0.0 : hn;  // & not &&: no branch
-    const double ht = -kt * ut - eta_t * vt;
+    // Passive order (docs/MODEL.md section 2): the spring of a step sees the displacement that
+    // includes this step's motion; a refresh (no update) sees the stored one.
+    const double ut_trial = ut + vt * dt;
+    const double ut_spring = update_history ? ut_trial : ut;
+    const double ht = -kt * ut_spring - eta_t * vt;
     const double cap = mu * std::fabs(fn);
     const bool sticks = std::fabs(ht) < cap;
     const double ft = sticks ? ht : std::copysign(cap, ht);
     // Stick rule (Hatano 2009): integrate u_t while sticking, or while the spring unloads.
-    const double ut_next = (sticks | (ut * vt < 0.0)) ? ut + vt * dt : ut;
+    const double ut_next = (sticks | (ut * vt < 0.0)) ? ut_trial : ut;
     const double ut_new = update_history ? ut_next : ut;
     // A contact that ended loses its history (and the spring energy with it).
     o_ut[m] = contact ? ut_new : 0.0;
     // Energy leaving the grains, -(F . v_contact) dt, minus what the springs store:
-    // d(k_n delta^2/2) = -k_n delta v_n dt, d(k_t u_t^2/2) = k_t u_t du_t (MODEL.md section 2).
+    // d(k_n delta^2/2) = -k_n delta v_n dt, d(k_t u_t^2/2) = k_t u_t' du_t with the new u_t'
+    // (docs/MODEL.md section 2): a sticking contact then loses exactly eta_t v_t^2 dt.
     const double du = update_history ? ut_next - ut : 0.0;
-    const double lost = -(fn * vn + ft * vt) * dt + kn * delta * vn * dt - kt * ut * du;
+    const double lost = -(fn * vn + ft * vt) * dt + kn * delta * vn * dt - kt * ut_new * du;
     o_diss[m] = contact ? lost : 0.5 * kt * ut * ut;
     const double Fx = fn * nx + ft * tx;
     const double Fy = fn * ny + ft * ty;
@@ -95,11 +101,12 @@ template <bool kUpdateHistory, bool kObserve>
     o_ti[m] = contact ? ri * ft : 0.0;
     o_tj[m] = contact ? rj * ft : 0.0;
     o_vxy[m] = contact ? dx * Fy : 0.0;
+    o_vyx[m] = contact ? dy * Fx : 0.0;  // the shear work, -rate sum r_y F_x (docs/MODEL.md section 3)
     if constexpr (kObserve) {
-      o_vyx[m] = contact ? dy * Fx : 0.0;
       o_vxx[m] = contact ? dx * Fx : 0.0;
       o_vyy[m] = contact ? dy * Fy : 0.0;
-      o_el[m] = contact ? 0.5 * kn * delta * delta + 0.5 * kt * ut_new * ut_new : 0.0;
+      o_el[m] = contact ? 0.5 * kn * delta * delta : 0.0;
+      o_elt[m] = contact ? 0.5 * kt * ut_new * ut_new : 0.0;
     }
     o_contact[m] = contact ? 1.0 : 0.0;
     const double force2 = contact ? Fx * Fx + Fy * Fy : 0.0;

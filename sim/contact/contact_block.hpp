@@ -18,7 +18,8 @@ enum SlotRow : std::size_t {
   kTi, kTj,         // sigma_i/2 f_t and sigma_j/2 f_t (the torques are minus these)
   kDissipated,      // energy lost in this slot this step
   kVxy, kVyx, kVxx, kVyy,  // r_a F_b
-  kElastic,         // k_n delta^2/2 + k_t u_t^2/2
+  kElastic,         // k_n delta^2/2
+  kElasticT,        // k_t u_t^2/2 (the tangential spring)
   kUtNext,          // u_t after this step (zero where the contact ended); the caller stores it
   kContact,         // 1 where delta > 0, else 0 (a double: one lane width for the whole loop)
   kSlotRows
@@ -36,7 +37,7 @@ struct SlotInputs {
   LeesEdwardsBox box;
   double kn, kt, eta_n, eta_t, mu, rate, dt;
   bool clipped, update_history;
-  bool observe;  // fill the rows that only observables read (kVyx, kVxx, kVyy, kElastic)
+  bool observe;  // fill the rows that only observables read (kVxx, kVyy, kElastic, kElasticT)
 };
 
 // Slots [k0, k0 + count), count <= kSlotBlock, into out (kSlotRows rows of kSlotBlock).

@@ -13,7 +13,7 @@ namespace {
 // Sums of one thread, kept in registers by the loop (members of a struct passed by
 // reference would be reloaded after every store through the force pointers, which may alias).
 struct LocalSums {
-  double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0, elastic = 0, dissipated = 0;
+  double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0, elastic = 0, elastic_t = 0, dissipated = 0;
   std::int64_t contacts = 0;
   double max_force2 = 0;
 };
@@ -76,6 +76,7 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
       if constexpr (kEnergy) {
         s.dissipated += blk.v[kDissipated][m];
         s.virial_xy += blk.v[kVxy][m];
+        s.virial_yx += blk.v[kVyx][m];
       }
       fxi += Fx;
       fyi += Fy;
@@ -96,10 +97,10 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
       }
       if constexpr (kObserve) {
         if (blk.v[kContact][m] != 0.0) {
-          s.virial_yx += blk.v[kVyx][m];
           s.virial_xx += blk.v[kVxx][m];
           s.virial_yy += blk.v[kVyy][m];
           s.elastic += blk.v[kElastic][m];
+          s.elastic_t += blk.v[kElasticT][m];
           ++s.contacts;
           pairs->push_back(static_cast<std::int32_t>(i));
           pairs->push_back(static_cast<std::int32_t>(j));
@@ -114,7 +115,8 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
   out.virial_xx = s.virial_xx;
   out.virial_yy = s.virial_yy;
   out.virial_yx = s.virial_yx;
-  out.elastic_energy = s.elastic;
+  out.elastic_energy = s.elastic + s.elastic_t;
+  out.tangential_energy = s.elastic_t;
   out.dissipated = s.dissipated;
   out.contacts = s.contacts;
   out.max_force2 = s.max_force2;
@@ -127,6 +129,7 @@ void add_sums(ContactSums& total, const ContactSums& s) {
   total.virial_xx += s.virial_xx;
   total.virial_yy += s.virial_yy;
   total.elastic_energy += s.elastic_energy;
+  total.tangential_energy += s.tangential_energy;
   total.dissipated += s.dissipated;
   total.contacts += s.contacts;
   total.max_force2 = std::max(total.max_force2, s.max_force2);
@@ -144,6 +147,31 @@ void dispatch(std::size_t begin, std::size_t end, const Particles& p, NeighborLi
 }
 
 }  // namespace
+
+std::size_t load_affine_strain(NeighborList& list, const Particles& p, const LeesEdwardsBox& box,
+                               const ContactParams& law, double d_gamma) {
+  const auto& start = list.start();
+  const auto& partner = list.partner();
+  auto& ut = list.tangential_displacement();
+  std::size_t slid = 0;
+  for (std::size_t i = 0; i + 1 < start.size(); ++i)
+    for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
+      const auto j = static_cast<std::size_t>(partner[k]);
+      double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+      box.minimum_image(dx, dy);
+      const double sigma = p.radius[i] + p.radius[j], r2 = dx * dx + dy * dy;
+      if (!(r2 < sigma * sigma)) continue;
+      const double r = std::sqrt(r2), delta = sigma - r;
+      const double du = -d_gamma * dy * (dy / r);  // e_x . t = -n_y
+      const double moved = ut[k] + du;
+      const bool sticks = law.kt * std::fabs(moved) < law.mu * std::fabs(law.kn * delta);
+      if (sticks || ut[k] * du < 0.0)
+        ut[k] = moved;
+      else
+        ++slid;
+    }
+  return slid;
+}
 
 void PairForces::plan(const NeighborList& list, std::size_t n, int threads) {
   threads = std::max(1, threads);

@@ -17,7 +17,8 @@ namespace granular {
 // (virial_xx + virial_yy)/(2V)).
 struct ContactSums {
   double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0;  // sum r_a f_b
-  double elastic_energy = 0;  // sum k_n delta^2 / 2 + k_t u_t^2 / 2
+  double elastic_energy = 0;     // sum k_n delta^2 / 2 + k_t u_t^2 / 2
+  double tangential_energy = 0;  // its tangential part, sum k_t u_t^2 / 2
   double dissipated = 0;  // energy removed in this step by dashpots, sliding, and discarded springs (>= 0)
   std::int64_t contacts = 0;
   double max_force2 = 0;  // largest |F|^2 of one contact (for Simulation's sweeps)
@@ -34,8 +35,17 @@ struct ForceRequest {
   double dt = 0;           // for the tangential displacement update
   bool update_history = true;
   bool observe = false;    // fill ContactSums and per-particle contact counts
-  bool energy = false;     // fill virial_xy and dissipated (energy balance, stress control)
+  bool energy = false;     // fill virial_xy, virial_yx and dissipated (energy balance, stress control)
 };
+
+// The tangential springs' share of an affine strain step x_i += d_gamma y_i (QS, docs/MODEL.md
+// section 4.2), at the strained positions: each contact point moves by d_gamma (y_i - y_j) e_x
+// relative to its partner, so u_t is offered du = d_gamma dy (e_x . t) = -d_gamma dy n_y
+// (dy the minimum-image y_i - y_j) and takes it under the stick rule of a step of SL: if
+// k_t |u_t + du| < mu k_n delta (the static forces; the step has no velocity), or if du unloads
+// the spring (u_t du < 0); otherwise it slides and u_t stays. Returns the contacts that slid.
+std::size_t load_affine_strain(NeighborList& list, const Particles& p, const LeesEdwardsBox& box,
+                               const ContactParams& law, double d_gamma);
 
 class PairForces {
  public:

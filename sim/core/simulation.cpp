@@ -243,7 +243,7 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
         band_sweep(boxes, rate, req, r);
         if (track_energy) {  // as books() for each step
           for (std::size_t s = 0; s < steps; ++s) {
-            shear_work += dt * rate * (-r.loops[s].virial_xy - p_.mass * (s == 0 ? sum_uxuy : r.drifts[s].sum_uxuy));
+            shear_work += dt * rate * (-r.loops[s].virial_yx - p_.mass * (s == 0 ? sum_uxuy : r.drifts[s].sum_uxuy));
             dissipated_energy += r.loops[s].dissipated;
           }
         }
@@ -283,8 +283,10 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
         for (int u = 0; u < threads; ++u) done->wait_for(u, k + 1);
       const ContactSums sums = forces_.total();
       if (t == 0 && track_energy) {
-        // Power of the shear: rate V (S + S_K), with the half-step velocities the forces saw.
-        shear_work += dt * rate * (-sums.virial_xy - p_.mass * sum_uxuy);
+        // Power of the shear, -rate V P_yx = -rate (sum r_y F_x + m sum u_x u_y) with the
+        // half-step velocities the forces saw (docs/MODEL.md section 3): not -rate sum r_x F_y,
+        // which differs by the tangential forces at O(delta/sigma).
+        shear_work += dt * rate * (-sums.virial_yx - p_.mass * sum_uxuy);
         dissipated_energy += sums.dissipated;
       }
       return sums;
@@ -436,6 +438,11 @@ void Simulation::affine_strain(double d_gamma) {
     set_bound(bound * (1.0 + std::fabs(d_gamma)) + position_rounding(box_));
   else
     positions_moved();
+}
+
+std::size_t Simulation::load_affine_springs(double d_gamma) {
+  rebuild_if_due(true);
+  return load_affine_strain(list_, p_, box_, params_.contact, d_gamma);
 }
 
 void Simulation::check_stability() const {

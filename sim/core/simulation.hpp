@@ -61,6 +61,10 @@ class Simulation {
   // Affine strain step x += d_gamma y and offset += d_gamma L (quasi-static shear); the
   // displacement bound stays valid (grown by the step).
   void affine_strain(double d_gamma);
+  // After affine_strain(d_gamma): the tangential springs take the step's motion of the contact
+  // points under the stick rule (load_affine_strain, docs/MODEL.md section 4.2), with the list
+  // rebuilt first where the skin criterion asks. Returns the contacts that slid.
+  std::size_t load_affine_springs(double d_gamma);
 
   Particles& particles() { return p_; }
   const Particles& particles() const { return p_; }
@@ -79,7 +83,8 @@ class Simulation {
   double strain = 0.0;
   double shear_rate = 0.0;  // the rate of the last step (part of the state for SC)
   // Energy bookkeeping of SLLOD steps (MODEL.md section 3): the work done by the shear,
-  // integral of shear_rate V (S + S_K) dt, and the energy dissipated in the contacts. With the
+  // integral of -shear_rate V P_yx dt (sum r_y F_x and the kinetic term, not the S of paper
+  // Eq. 1, which is sum r_x F_y), and the energy dissipated in the contacts. With the
   // stored energy H = kinetic + rotational + elastic, W - D - (H - H_0) = 0 up to the
   // integration error.
   double shear_work = 0.0;

@@ -5,6 +5,18 @@
 
 namespace granular {
 
+double fire_dt_max(const Simulation& sim, double dt_max_factor) {
+  const Particles& p = sim.particles();
+  const ContactParams& law = sim.params().contact;
+  double turn = 0;  // max r^2 / I
+  for (std::size_t i = 0; i < p.size(); ++i) turn = std::max(turn, p.radius[i] * p.radius[i] * p.inv_inertia[i]);
+  const double m_normal = 0.5 * p.mass, m_tangential = 1.0 / (2.0 / p.mass + 2.0 * turn);
+  double dt = dt_max_factor * sim.params().dt;
+  if (law.eta_n > 0) dt = std::min(dt, 0.5 * 2.0 * m_normal / law.eta_n);
+  if (law.eta_t > 0) dt = std::min(dt, 0.5 * 2.0 * m_tangential / law.eta_t);
+  return dt;
+}
+
 FireResult fire_minimize(Simulation& sim, const FireOptions& o) {
   // Standard FIRE parameters of Bitzek et al.
   constexpr int kNmin = 5;
@@ -13,7 +25,7 @@ FireResult fire_minimize(Simulation& sim, const FireOptions& o) {
   const std::size_t n = p.size();
   const double dt0 = sim.params().dt;
   double dt = dt0, alpha = kAlpha0;
-  const double dt_max = o.dt_max_factor * dt0;
+  const double dt_max = std::max(dt0, fire_dt_max(sim, o.dt_max_factor));
   int since_negative = 0;
   FireResult r;
   auto& list = sim.neighbors();

@@ -26,4 +26,10 @@ struct FireResult {
 
 FireResult fire_minimize(Simulation& sim, const FireOptions& options);
 
+// The largest FIRE time step: dt_max_factor * dt, but at most half the explicit stability
+// limit 2 m_e / eta of the dashpots (docs/MODEL.md section 2; config.cpp max_time_step):
+// normal m_e = m/2, tangential 1/m_t = 2/m + 2 max_i r_i^2 / I_i (the contact points also
+// turn the disks). With the defaults 2 m_t / eta_t = 1/3, below 10 dt = 0.5.
+double fire_dt_max(const Simulation& sim, double dt_max_factor);
+
 }  // namespace granular

@@ -57,6 +57,7 @@ Observables measure(const Simulation& sim) {
   o.kinetic_energy = 0.5 * p.mass * p2;
   o.rotational_energy = 0.5 * rot;
   o.elastic_energy = s.elastic_energy;
+  o.tangential_energy = s.tangential_energy;
   o.contacts = s.contacts;
   o.coordination_number = n ? 2.0 * double(s.contacts) / double(n) : 0.0;
   const int z_min = sim.params().contact.mu > 0 ? 2 : 3;

@@ -15,7 +15,8 @@ struct Observables {
   double coordination_number = 0;   // Z = 2 N_c / N
   double coordination_number_nonrattler = 0;
   double temperature = 0;           // T = sum |p|^2 / (2 m N)
-  double kinetic_energy = 0, rotational_energy = 0, elastic_energy = 0;
+  double kinetic_energy = 0, rotational_energy = 0, elastic_energy = 0;  // elastic: normal + tangential
+  double tangential_energy = 0;     // the tangential springs' part of elastic_energy, sum k_t u_t^2 / 2
   std::int64_t contacts = 0;
 };
 

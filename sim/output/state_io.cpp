@@ -23,6 +23,7 @@ const std::vector<h5md::SeriesSpec>& series_specs() {
       {"strain", "1"},                  {"kinetic_energy", kEnergy},
       {"rotational_energy", kEnergy},   {"elastic_energy", kEnergy},
       {"shear_work", kEnergy},          {"dissipated_energy", kEnergy},
+      {"tangential_energy", kEnergy},  // the tangential springs' part of elastic_energy
   };
   return s;
 }
@@ -31,7 +32,7 @@ std::vector<double> series_row(const Observables& o, const Simulation& sim) {
   return {o.shear_stress,        o.pressure,     o.kinetic_shear_stress, o.kinetic_pressure,
           o.coordination_number, o.coordination_number_nonrattler,       o.temperature,
           sim.shear_rate,        sim.strain,     o.kinetic_energy,       o.rotational_energy,
-          o.elastic_energy,      sim.shear_work, sim.dissipated_energy};
+          o.elastic_energy,      sim.shear_work, sim.dissipated_energy, o.tangential_energy};
 }
 
 SimulationParams simulation_params(const RunConfig& config, int threads) {

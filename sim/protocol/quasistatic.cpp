@@ -15,6 +15,7 @@ Observables measure_relaxed(const Simulation& sim, const ContactSums& s) {
   o.shear_stress = -s.virial_xy / V;                         // paper Eq. (1)
   o.pressure = (s.virial_xx + s.virial_yy) / (2.0 * V);      // paper Eq. (2)
   o.elastic_energy = s.elastic_energy;
+  o.tangential_energy = s.tangential_energy;
   o.contacts = s.contacts;
   const auto n = sim.particles().size();
   o.coordination_number = n ? 2.0 * double(s.contacts) / double(n) : 0.0;
@@ -27,6 +28,8 @@ int run_quasistatic(RunDriver& d) {
   Simulation& sim = d.sim();
   const RelaxMethod method = p.relax == "fire" ? RelaxMethod::fire : RelaxMethod::damped;
   const double d_gamma = p.strain_step;
+  // "paper": the kinetic-energy test alone (docs/PROTOCOLS.md shows what it does to S).
+  const double force_tolerance = p.qs_variant == "paper" ? 0.0 : p.force_tolerance;
   const auto total = static_cast<std::int64_t>(std::llround(p.strain / d_gamma));
   const std::int64_t every = d.config().output.series_interval;
   auto& st = d.protocol_state;
@@ -44,7 +47,9 @@ int run_quasistatic(RunDriver& d) {
   while (k < total) {
     if (!relaxing) {
       sim.affine_strain(d_gamma);
-      // Forces at the strained positions; the contact history is not advanced by the jump.
+      // The springs take the jump as a step of SL would (docs/MODEL.md section 4.2), then the
+      // forces at the strained positions with those springs.
+      sim.load_affine_springs(d_gamma);
       sim.refresh_forces(0.0, false);
       rs.start(sim.params().dt);
       relaxing = true;
@@ -52,7 +57,7 @@ int run_quasistatic(RunDriver& d) {
     // Only the relaxation of a strain step that is recorded gathers the observables.
     const bool recorded = (k + 1) % every == 0 || k + 1 == total;
     const ContactSums sums = relax_step(sim, method, rs, recorded);
-    const bool done = relaxed(sim.particles(), method, rs, p.energy_threshold);
+    const bool done = relaxed(sim.particles(), method, rs, p.energy_threshold, force_tolerance);
     if (done || rs.steps >= p.relax_max_steps) {
       if (!done) ++unconverged;
       relax_total += rs.steps;

@@ -3,9 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/integrate/fire.hpp"
+
 namespace granular {
 namespace {
-// Standard FIRE parameters (Bitzek et al. 2006); dt_max = 10 dt as in sim/integrate/fire.cpp.
+// Standard FIRE parameters (Bitzek et al. 2006); dt_max = 10 dt within the dashpots' limit
+// (fire_dt_max, sim/integrate/fire.hpp).
 constexpr std::int64_t kNmin = 5;
 constexpr double kFinc = 1.1, kFdec = 0.5, kAlpha0 = 0.1, kFalpha = 0.99, kDtMaxFactor = 10.0;
 
@@ -14,6 +17,7 @@ ContactSums fire_step(Simulation& sim, RelaxState& s, bool observe) {
   const std::size_t n = p.size();
   const double dt0 = sim.params().dt;
   if (s.fire_dt <= 0) s.fire_dt = dt0;
+  const double dt_max = std::max(dt0, fire_dt_max(sim, kDtMaxFactor));
   // Power of the forces (torques included) decides whether the motion is still downhill.
   double power = 0, v2 = 0, f2 = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -28,7 +32,7 @@ ContactSums fire_step(Simulation& sim, RelaxState& s, bool observe) {
       p.uy[i] = (1 - s.fire_alpha) * p.uy[i] + scale * p.fy[i];
     }
     if (++s.fire_downhill > kNmin) {
-      s.fire_dt = std::min(s.fire_dt * kFinc, kDtMaxFactor * dt0);
+      s.fire_dt = std::min(s.fire_dt * kFinc, dt_max);
       s.fire_alpha *= kFalpha;
     }
   } else {
@@ -102,10 +106,21 @@ double kinetic_energy_per_particle(const Particles& p) {
   return n ? e / double(n) : 0.0;
 }
 
-bool relaxed(const Particles& p, RelaxMethod method, const RelaxState& state, double energy_threshold) {
+double max_unbalanced_force(const Particles& p) {
+  double m2 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double tq = p.torque[i] / p.radius[i];  // 2 |tau| / sigma: the force that makes that torque
+    m2 = std::max({m2, p.fx[i] * p.fx[i] + p.fy[i] * p.fy[i], tq * tq});
+  }
+  return std::sqrt(m2);
+}
+
+bool relaxed(const Particles& p, RelaxMethod method, const RelaxState& state, double energy_threshold,
+             double force_tolerance) {
   if (state.steps < 1) return false;
   if (method == RelaxMethod::fire && state.fire_downhill <= kNmin) return false;
-  return kinetic_energy_per_particle(p) < energy_threshold;
+  if (kinetic_energy_per_particle(p) >= energy_threshold) return false;
+  return !(force_tolerance > 0) || max_unbalanced_force(p) < force_tolerance;
 }
 
 }  // namespace granular

@@ -41,6 +41,13 @@ double kinetic_energy_per_particle(const Particles& p);
 // The stop rule: KE per particle below the threshold after at least one step. For FIRE the
 // kinetic energy right after an uphill reset (velocities zeroed) says nothing about force
 // balance, so FIRE must also have run downhill for FIRE's N_min steps since its last reset.
-bool relaxed(const Particles& p, RelaxMethod method, const RelaxState& state, double energy_threshold);
+// With force_tolerance > 0 (QS "equilibrium", docs/MODEL.md section 4.2) the state must also
+// be in force balance: max_unbalanced_force below it. A KE test alone is met after one step
+// of a relaxation that starts from rest, whatever the forces.
+bool relaxed(const Particles& p, RelaxMethod method, const RelaxState& state, double energy_threshold,
+             double force_tolerance = 0);
+
+// max_i of |F_i| and 2 |tau_i| / sigma_i (the forces and torques of the last evaluation).
+double max_unbalanced_force(const Particles& p);
 
 }  // namespace granular

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "sim/config/config.hpp"
 #include "sim/observe/observables.hpp"
@@ -64,6 +65,48 @@ TEST(EnergyBalance, ClosesExactlyWithoutDashpots) {
                     (o0.kinetic_energy + o0.rotational_energy + o0.elastic_energy);
   EXPECT_NEAR(sim.dissipated_energy, 0.0, 1e-12);
   EXPECT_NEAR((sim.shear_work - dh) / sim.shear_work, 0.0, 1e-3);
+}
+
+// The shear work of SLLOD is -rate V P_yx: sum r_y F_x, not the sum r_x F_y of paper Eq. (1)
+// (they differ by sum r f_t, the tangential forces, at O(delta/sigma)). At mu = 1 and a small
+// dt the balance closes with the first to O(dt) (docs/MODEL.md section 3) and not with the
+// second; the simulator's books must be the first. Each step is observed so that both sums
+// are at hand.
+struct Books {
+  double residual = 0, residual_xy = 0;  // (W - D - dH) / W with sum r_y F_x, and with sum r_x F_y
+};
+Books frictional_books(double phi, double dt, std::int64_t steps) {
+  RunConfig c = parse_config("[system]\nN = 400\nseed = 5\n[contact]\nmu = 1\n", "test");
+  c.system.phi = phi;
+  Simulation sim = simulation_from_seed(c);
+  sim.params().dt = dt;
+  const double rate = 2e-3;
+  auto stored = [&] {
+    const Observables o = measure(sim);
+    return o.kinetic_energy + o.rotational_energy + o.elastic_energy;
+  };
+  for (std::int64_t s = 0; s < steps / 2; ++s) sim.sllod_step(rate, false);
+  sim.sllod_step(rate, true);
+  const double w0 = sim.shear_work, d0 = sim.dissipated_energy, h0 = stored();
+  double xy_minus_yx = 0;  // dt rate sum over steps of (sum r_y F_x - sum r_x F_y)
+  for (std::int64_t s = 0; s < steps; ++s) {
+    sim.sllod_step(rate, true);
+    xy_minus_yx += dt * rate * (sim.last_sums().virial_yx - sim.last_sums().virial_xy);
+  }
+  const double w = sim.shear_work - w0, d = sim.dissipated_energy - d0, dh = stored() - h0;
+  Books b;
+  b.residual = (w - d - dh) / w;
+  b.residual_xy = (w + xy_minus_yx - d - dh) / w;
+  std::printf("mu = 1, phi = %g, dt = %g: residual %.3g with sum r_y F_x, %.3g with sum r_x F_y\n", phi, dt, b.residual, b.residual_xy);
+  return b;
+}
+
+TEST(EnergyBalance, FrictionalWorkIsTheYxVirial) {
+  // Measured at phi = 0.92 (delta/sigma large enough to show the difference), strain 0.6:
+  // -1.1e-4 with sum r_y F_x, -1.1e-3 with sum r_x F_y; at dt = 0.025 -3.5e-4 and -5.5e-4.
+  const Books b = frictional_books(0.92, 0.0125, 24000);
+  EXPECT_LT(std::fabs(b.residual), 3e-4);
+  EXPECT_GT(std::fabs(b.residual_xy), 3.0 * std::fabs(b.residual));
 }
 
 TEST(EnergyBalance, BreaksWhenTheTimeStepIsTooLarge) {

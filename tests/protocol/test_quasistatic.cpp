@@ -5,11 +5,12 @@
 #include <cmath>
 
 #include "protocol_test_util.hpp"
+#include "sim/protocol/relaxation.hpp"
 
 namespace granular {
 namespace {
 
-RunConfig qs_config(double phi, double strain_step, double strain, double warmup, const std::string& relax = "damped") {
+RunConfig qs_config(double phi, double strain_step, double strain, double warmup, const std::string& relax = "fire") {
   return parse_config(R"(
 [system]
 N = 256
@@ -31,7 +32,7 @@ series_interval = 10
 // packing yields at a finite S. Halving the strain step must give the same S within the
 // combined block-averaging error (3 sigma) and 30 %: the stress is a property of the packing,
 // not of the step. Measured here: S = 1.01e-3 +- 1.4e-4 (2e-4) and 0.99e-3 +- 1.5e-4 (1e-4).
-TEST(QuasistaticSlow, JammedYieldStressIndependentOfStrainStep) {
+TEST(Quasistatic, JammedYieldStressIndependentOfStrainStep) {
   const std::string a = test::temp_path("qs_jammed_2e-4.h5"), b = test::temp_path("qs_jammed_1e-4.h5");
   ASSERT_EQ(test::run_config(qs_config(0.87, 2e-4, 0.4, 0.1), a), 0);
   ASSERT_EQ(test::run_config(qs_config(0.87, 1e-4, 0.4, 0.1), b), 0);
@@ -43,7 +44,7 @@ TEST(QuasistaticSlow, JammedYieldStressIndependentOfStrainStep) {
   EXPECT_GT(sb, 4 * eb);
   EXPECT_LT(std::fabs(sa - sb), 3 * std::hypot(ea, eb));
   EXPECT_LT(std::fabs(sa - sb), 0.3 * 0.5 * (sa + sb));
-  // Every strain step was relaxed below E_th, and the strain is the sum of the steps.
+  // Every strain step was relaxed to force balance, and the strain is the sum of the steps.
   EXPECT_EQ(test::summary(a, "relax_unconverged"), 0.0);
   EXPECT_EQ(test::summary(a, "strain_steps"), 2000.0);
   h5md::Reader r(a);
@@ -92,6 +93,64 @@ TEST(Quasistatic, EveryRecordedRowHoldsTheObservables) {
       EXPECT_GT(Z[k], 3.0) << "row " << k;   // frictionless jammed packings have Z near 4
     }
   }
+}
+
+// Two overlapping disks whose line of centres is at 60 degrees to x: an affine step moves the
+// contact point of the upper one by d_gamma dy e_x relative to the lower one, whose tangential
+// part d_gamma dy (e_x . t) = -d_gamma dy n_y is what a sticking spring takes (docs/MODEL.md
+// section 4.2); a sliding contact keeps its u_t, an unloading one takes the motion.
+struct TwoDisks {
+  Simulation sim;
+  double dy, r;
+};
+TwoDisks two_disks(double mu) {
+  const double r = 0.99, c = std::cos(M_PI / 3), sn = std::sin(M_PI / 3);
+  Particles p;
+  p.resize(2);
+  p.x = {5.0, 5.0 + r * c};
+  p.y = {5.0, 5.0 + r * sn};
+  p.radius = {0.5, 0.5};
+  p.inv_inertia = {8.0, 8.0};
+  p.id = {0, 1};
+  p.species = {3, 3};
+  LeesEdwardsBox box;
+  box.length = 10.0;
+  SimulationParams sp;
+  sp.contact.mu = mu;
+  return {Simulation(p, box, sp), r * sn, r};
+}
+
+double stored_ut(const Simulation& sim) {
+  const auto& ut = sim.neighbors().tangential_displacement();
+  EXPECT_EQ(ut.size(), 1u);
+  return ut.empty() ? 0.0 : ut[0];
+}
+
+TEST(Quasistatic, AffineStepLoadsStickingSprings) {
+  const double d_gamma = 1e-4;
+  TwoDisks t = two_disks(1.0);  // k_t |u| ~ 1.5e-5 < mu k_n delta = 0.01: sticks
+  t.sim.affine_strain(d_gamma);
+  EXPECT_EQ(t.sim.load_affine_springs(d_gamma), 0u);
+  // The owner of the slot may be either disk: dy n_y = dy^2 / r is the same both ways.
+  const double expected = -d_gamma * t.dy * t.dy / t.r;
+  EXPECT_NEAR(stored_ut(t.sim), expected, 1e-3 * std::fabs(expected));
+  // The spring force then resists the drive: f_t = -k_t u_t on the refreshed contact.
+  t.sim.refresh_forces(0.0, true);
+  EXPECT_GT(t.sim.last_sums().tangential_energy, 0.0);
+}
+
+TEST(Quasistatic, AffineStepLeavesSlidingSpringsUnlessTheyUnload) {
+  const double d_gamma = 1e-4;
+  TwoDisks t = two_disks(1e-4);  // mu k_n delta = 1e-6 < k_t |du| = 1.5e-5: slides
+  t.sim.affine_strain(d_gamma);
+  EXPECT_EQ(t.sim.load_affine_springs(d_gamma), 1u);
+  EXPECT_EQ(stored_ut(t.sim), 0.0);
+  // A loaded spring that the step unloads takes the motion even while it slides.
+  const double du = -d_gamma * t.dy * t.dy / t.r;
+  t.sim.neighbors().tangential_displacement()[0] = -5.0 * du;
+  t.sim.affine_strain(d_gamma);
+  EXPECT_EQ(t.sim.load_affine_springs(d_gamma), 0u);
+  EXPECT_NEAR(stored_ut(t.sim), -4.0 * du, 1e-2 * std::fabs(du));
 }
 
 }  // namespace

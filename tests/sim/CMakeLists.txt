@@ -21,6 +21,7 @@ granular_sim_test(test_sim_initial_state test_sim_initial_state.cpp)
 granular_sim_test(test_sim_config test_config.cpp)
 granular_sim_test(test_sim_threads test_sim_threads.cpp)
 granular_sim_test(test_sim_sweep test_sim_sweep.cpp)
+granular_sim_test(test_sim_passivity test_sim_passivity.cpp)
 
 # gtest_discover_tests keeps only the first item of a LABELS list (CMake 3.25): label the directory.
 set_property(DIRECTORY PROPERTY LABELS unit physics)

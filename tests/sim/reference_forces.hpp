@@ -79,8 +79,12 @@ inline ReferenceForces reference_forces(const Particles& p, double L, double off
       const double hn = law.kn * delta - law.eta_n * vn;
       double fn = hn;
       if (law.normal_force == NormalForce::clipped) fn = hn > 0 ? hn : 0.0;
+      // MODEL.md section 2, passive order: first the step's motion, u = u_t + v_t dt, then the
+      // spring force from that u; the stick rule decides whether u is kept. dt = 0: the
+      // stored u_t as it is (a force refresh).
       const double ut = ut_of(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));
-      const double ht = -law.kt * ut - law.eta_t * vt;
+      const double u_moved = ut + vt * dt;
+      const double ht = -law.kt * u_moved - law.eta_t * vt;
       const double cap = law.mu * std::abs(fn);
       double ft = ht;
       bool sliding = false;
@@ -89,7 +93,8 @@ inline ReferenceForces reference_forces(const Particles& p, double L, double off
         sliding = true;
       }
       const bool unloading = ut * vt < 0;
-      const double ut_next = (!sliding || unloading) ? ut + vt * dt : ut;
+      double ut_next = ut;
+      if (!sliding || unloading) ut_next = u_moved;
       const double Fx = fn * nx + ft * tx, Fy = fn * ny + ft * ty;
       out.fx[a] += Fx;
       out.fy[a] += Fy;
