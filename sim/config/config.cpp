@@ -70,7 +70,7 @@ std::vector<KeySpec> make_keys() {
       real("protocol", "energy_threshold", "1e-7", 0, kInf, true, false, "k_n sigma_0^2", "QS: relax until kinetic energy per particle < this"),
       text("protocol", "qs_variant", "equilibrium", {"equilibrium", "paper"},
            "QS: \"equilibrium\": relax each step to force balance (and KE < E_th); \"paper\": the paper's KE test alone"),
-      real("protocol", "force_tolerance", "1e-10", 0, kInf, true, false, "k_n sigma_0",
+      real("protocol", "force_tolerance", "1e-8", 0, kInf, true, false, "k_n sigma_0",
            "QS equilibrium: relaxed when every |F_i| and 2|tau_i|/sigma_i is below this"),
       text("protocol", "relax", "fire", {"damped", "fire"}, "QS: relaxation by the paper's damped dynamics or by FIRE"),
       integer("protocol", "relax_max_steps", 1000000, 1, 1e12, "", "QS: cap on relaxation steps per strain step"),

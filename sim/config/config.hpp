@@ -60,7 +60,7 @@ struct RunConfig {
     // max_i |F_i| and 2 |tau_i| / sigma_i below force_tolerance; "paper" is the paper's
     // literal kinetic-energy test alone.
     std::string qs_variant = "equilibrium";
-    double force_tolerance = 1e-10;
+    double force_tolerance = 1e-8;
     std::string relax = "fire";
     std::int64_t relax_max_steps = 1000000;
     double target_stress = 1e-7, Q = 1e4, initial_shear_rate = 1e-5;

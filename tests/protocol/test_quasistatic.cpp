@@ -5,12 +5,16 @@
 #include <cmath>
 
 #include "protocol_test_util.hpp"
+#include "sim/observe/block_average.hpp"
 #include "sim/protocol/relaxation.hpp"
 
 namespace granular {
 namespace {
 
-RunConfig qs_config(double phi, double strain_step, double strain, double warmup, const std::string& relax = "fire") {
+// The tests of the frictionless packing below run the paper's literal QS (qs_variant "paper",
+// damped unless they say otherwise): their claims hold for it, and they stay quick.
+RunConfig qs_config(double phi, double strain_step, double strain, double warmup, const std::string& relax = "damped",
+                    const std::string& variant = "paper") {
   return parse_config(R"(
 [system]
 N = 256
@@ -25,7 +29,7 @@ series_interval = 10
                       "qs test",
                       {"system.phi=" + std::to_string(phi), "protocol.strain_step=" + std::to_string(strain_step),
                        "protocol.strain=" + std::to_string(strain), "protocol.warmup_strain=" + std::to_string(warmup),
-                       "protocol.relax=" + relax});
+                       "protocol.relax=" + relax, "protocol.qs_variant=" + variant});
 }
 
 // phi = 0.87 is well above frictionless jamming (phi_J ~ 0.84 for this mixture): the
@@ -44,7 +48,7 @@ TEST(Quasistatic, JammedYieldStressIndependentOfStrainStep) {
   EXPECT_GT(sb, 4 * eb);
   EXPECT_LT(std::fabs(sa - sb), 3 * std::hypot(ea, eb));
   EXPECT_LT(std::fabs(sa - sb), 0.3 * 0.5 * (sa + sb));
-  // Every strain step was relaxed to force balance, and the strain is the sum of the steps.
+  // Every strain step was relaxed below E_th, and the strain is the sum of the steps.
   EXPECT_EQ(test::summary(a, "relax_unconverged"), 0.0);
   EXPECT_EQ(test::summary(a, "strain_steps"), 2000.0);
   h5md::Reader r(a);
@@ -151,6 +155,80 @@ TEST(Quasistatic, AffineStepLeavesSlidingSpringsUnlessTheyUnload) {
   t.sim.affine_strain(d_gamma);
   EXPECT_EQ(t.sim.load_affine_springs(d_gamma), 0u);
   EXPECT_NEAR(stored_ut(t.sim), -4.0 * du, 1e-2 * std::fabs(du));
+}
+
+// A jammed frictional packing (N = 128, phi = 0.86, mu = 1) sheared to strain 0.1, averaged
+// from 0.03: QS (default "equilibrium" variant) or SL at the rate `rate`.
+RunConfig frictional_config(const std::string& kind, double strain_step, double force_tolerance, double rate = 0) {
+  return parse_config(R"(
+[system]
+N = 128
+phi = 0.86
+seed = 1
+[contact]
+mu = 1.0
+[protocol]
+strain = 0.1
+warmup_strain = 0.03
+)",
+                      "qs frictional test",
+                      {"protocol.kind=\"" + kind + "\"", "protocol.strain_step=" + std::to_string(strain_step),
+                       "protocol.force_tolerance=" + std::to_string(force_tolerance),
+                       "protocol.shear_rate=" + std::to_string(rate),
+                       "output.series_interval=" + std::string(kind == "sllod" ? "2000" : "10")});
+}
+
+struct Steady {
+  BlockAverage S, P, Z, ratio;  // S/P row by row (its error is smaller than that of S and P)
+};
+Steady steady(const std::string& path) {
+  h5md::Reader r(path);
+  const auto S = r.series("shear_stress").value, P = r.series("pressure").value;
+  const auto Z = r.series("coordination_number").value, g = r.series("strain").value;
+  std::vector<double> s, p, z, q;
+  for (std::size_t k = 0; k < g.size(); ++k)
+    if (g[k] >= 0.03 - 1e-12) {
+      s.push_back(S[k]);
+      p.push_back(P[k]);
+      z.push_back(Z[k]);
+      q.push_back(S[k] / P[k]);
+    }
+  EXPECT_GE(q.size(), 50u);
+  return {block_average(s), block_average(p), block_average(z), block_average(q)};
+}
+
+void expect_same(const BlockAverage& a, const BlockAverage& b, const char* what) {
+  EXPECT_LT(std::fabs(a.mean - b.mean), 3.0 * std::hypot(a.stderr_, b.stderr_))
+      << what << ": " << a.mean << " +- " << a.stderr_ << " against " << b.mean << " +- " << b.stderr_;
+}
+
+// QS is the low-shear limit of SL (docs/MODEL.md section 4.2): S, P, Z and S/P agree within
+// errors with SL at rate 1e-5. Measured: S/P = 0.5146 +- 0.0053 (QS) and 0.5123 +- 0.0056
+// (SL); a QS whose affine step does not load the springs gives 0.438 +- 0.010 (7 sigma off),
+// one relaxed only to the paper's KE test (E_th = 1e-7, FIRE) 0.538 +- 0.007.
+TEST(QuasistaticSlow, FrictionalQuasistaticAgreesWithSlowShear) {
+  const std::string qs = test::temp_path("qs_frictional.h5"), sl = test::temp_path("sl_frictional.h5");
+  ASSERT_EQ(test::run_config(frictional_config("quasistatic", 1e-4, 1e-8), qs), 0);
+  ASSERT_EQ(test::run_config(frictional_config("sllod", 1e-4, 1e-8, 1e-5), sl), 0);
+  EXPECT_EQ(test::summary(qs, "relax_unconverged"), 0.0);
+  const Steady a = steady(qs), b = steady(sl);
+  expect_same(a.S, b.S, "S");
+  expect_same(a.P, b.P, "P");
+  expect_same(a.Z, b.Z, "Z");
+  expect_same(a.ratio, b.ratio, "S/P");
+}
+
+// Quasi-static in fact: S, P and S/P of the jammed packing do not move when the strain step
+// and the force tolerance both shrink tenfold. Measured (strain 0.1, from 0.03): S/P =
+// 0.5146 +- 0.0053 at (1e-4, 1e-8) and 0.5145 +- 0.0052 at (1e-5, 1e-9).
+TEST(QuasistaticSlow, FrictionalResultsStayWhenStepAndToleranceShrinkTenfold) {
+  const std::string a_path = test::temp_path("qs_frictional_a.h5"), b_path = test::temp_path("qs_frictional_b.h5");
+  ASSERT_EQ(test::run_config(frictional_config("quasistatic", 1e-4, 1e-8), a_path), 0);
+  ASSERT_EQ(test::run_config(frictional_config("quasistatic", 1e-5, 1e-9), b_path), 0);
+  const Steady a = steady(a_path), b = steady(b_path);
+  expect_same(a.S, b.S, "S");
+  expect_same(a.P, b.P, "P");
+  expect_same(a.ratio, b.ratio, "S/P");
 }
 
 }  // namespace
