@@ -78,14 +78,18 @@ TEST(Passivity, UndampedFrictionalPackingDoesNotGainEnergy) {
   }
 }
 
-// With the default dashpots the energy only falls: no sample is above the one before by more
-// than 1e-6 of the start (rounding and the half-step velocities of the kinetic energy).
+// With dashpots the energy only falls: no sample is above the one before by more than 1e-5
+// of the start (the Verlet fluctuation of the undamped run is 6e-6). The default eta = 1 and a
+// weak eta = 0.001, where the lagged spring's negative damping k_t dt / 2 = 0.005 per contact
+// is no longer hidden by the dashpot.
 TEST(Passivity, DampedFrictionalPackingOnlyLosesEnergy) {
-  for (double mu : {0.5, 10.0}) {
-    SCOPED_TRACE("mu = " + std::to_string(mu));
-    const EnergyTrace t = trace(mu, 1.0, 4000, 20);
-    std::printf("damped mu = %g: largest rise/E_0 = %.3g, E_end/E_0 = %.6f\n", mu, t.max_rise / t.start, t.end / t.start);
-    EXPECT_LT(t.max_rise, 1e-6 * t.start);
-    EXPECT_LT(t.end, t.start);
-  }
+  for (double eta : {1.0, 0.001})
+    for (double mu : {0.5, 10.0}) {
+      SCOPED_TRACE("mu = " + std::to_string(mu) + ", eta = " + std::to_string(eta));
+      const EnergyTrace t = trace(mu, eta, 20000, 500);
+      std::printf("eta = %g, mu = %g: largest rise/E_0 = %.3g, E_end/E_0 = %.6f\n", eta, mu, t.max_rise / t.start,
+                  t.end / t.start);
+      EXPECT_LT(t.max_rise, 1e-5 * t.start);
+      EXPECT_LT(t.end, t.start);
+    }
 }
