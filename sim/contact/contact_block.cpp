@@ -15,12 +15,13 @@ namespace granular {
 // how many slots one instruction handles, not a bit of the result.
 // update_history is a template parameter: a loop-invariant select on it keeps GCC 12 from
 // vectorising the loop.
-// Without kObserve the rows that only observables read (kVxx, kVyy, kElastic, kElasticT) are
-// left unwritten: their stores and products per slot fewer on the steps between observations.
+// kRows (SlotRowSet) says which rows beyond the forces are written: each row left out is a
+// store and its products per slot fewer (the steps between observations need only the energy
+// books' kDissipated and kVyx, stress control also kVxy, relaxations none).
 // Returns the largest |F|^2 of a contact in the block: a maximum over the bit patterns as
 // integers, which order non-negative doubles as their values do and which GCC 12
 // vectorises (a maximum of doubles it does not, without -ffinite-math-only).
-template <bool kUpdateHistory, bool kObserve>
+template <bool kUpdateHistory, int kRows>
 [[gnu::always_inline]] inline double evaluate_slots(std::size_t k0, std::size_t count, const SlotInputs& in,
                                                    double* __restrict out) {
   const std::int32_t* __restrict owner = in.owner + k0;
@@ -93,16 +94,16 @@ template <bool kUpdateHistory, bool kObserve>
     // (docs/MODEL.md section 2): a sticking contact then loses exactly eta_t v_t^2 dt.
     const double du = update_history ? ut_next - ut : 0.0;
     const double lost = -(fn * vn + ft * vt) * dt + kn * delta * vn * dt - kt * ut_new * du;
-    o_diss[m] = contact ? lost : 0.5 * kt * ut * ut;
+    if constexpr (kRows >= kRowsWork) o_diss[m] = contact ? lost : 0.5 * kt * ut * ut;
     const double Fx = fn * nx + ft * tx;
     const double Fy = fn * ny + ft * ty;
     o_fx[m] = contact ? Fx : 0.0;
     o_fy[m] = contact ? Fy : 0.0;
     o_ti[m] = contact ? ri * ft : 0.0;
     o_tj[m] = contact ? rj * ft : 0.0;
-    o_vxy[m] = contact ? dx * Fy : 0.0;
-    o_vyx[m] = contact ? dy * Fx : 0.0;  // the shear work, -rate sum r_y F_x (docs/MODEL.md section 3)
-    if constexpr (kObserve) {
+    if constexpr (kRows >= kRowsWork) o_vyx[m] = contact ? dy * Fx : 0.0;  // shear work -rate sum r_y F_x
+    if constexpr (kRows >= kRowsStress) o_vxy[m] = contact ? dx * Fy : 0.0;  // S, paper Eq. (1)
+    if constexpr (kRows == kRowsAll) {
       o_vxx[m] = contact ? dx * Fx : 0.0;
       o_vyy[m] = contact ? dy * Fy : 0.0;
       o_el[m] = contact ? 0.5 * kn * delta * delta : 0.0;
@@ -123,12 +124,20 @@ template <bool kUpdateHistory, bool kObserve>
 
 GRANULAR_VECTOR_CLONES
 double contact_block(std::size_t k0, std::size_t count, const SlotInputs& in, double* __restrict out) {
-  if (in.observe) {
-    if (in.update_history) return evaluate_slots<true, true>(k0, count, in, out);
-    return evaluate_slots<false, true>(k0, count, in, out);
+  if (in.update_history) {
+    switch (in.rows) {
+      case kRowsForces: return evaluate_slots<true, kRowsForces>(k0, count, in, out);
+      case kRowsWork: return evaluate_slots<true, kRowsWork>(k0, count, in, out);
+      case kRowsStress: return evaluate_slots<true, kRowsStress>(k0, count, in, out);
+      default: return evaluate_slots<true, kRowsAll>(k0, count, in, out);
+    }
   }
-  if (in.update_history) return evaluate_slots<true, false>(k0, count, in, out);
-  return evaluate_slots<false, false>(k0, count, in, out);
+  switch (in.rows) {
+    case kRowsForces: return evaluate_slots<false, kRowsForces>(k0, count, in, out);
+    case kRowsWork: return evaluate_slots<false, kRowsWork>(k0, count, in, out);
+    case kRowsStress: return evaluate_slots<false, kRowsStress>(k0, count, in, out);
+    default: return evaluate_slots<false, kRowsAll>(k0, count, in, out);
+  }
 }
 
 }  // namespace granular

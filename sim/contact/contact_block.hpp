@@ -37,8 +37,12 @@ struct SlotInputs {
   LeesEdwardsBox box;
   double kn, kt, eta_n, eta_t, mu, rate, dt;
   bool clipped, update_history;
-  bool observe;  // fill the rows that only observables read (kVxx, kVyy, kElastic, kElasticT)
+  int rows;  // which rows beyond the forces, torques, u_t and kContact to fill (SlotRowSet)
 };
+
+// kRowsForces: none; kRowsWork: kDissipated and kVyx (the energy books); kRowsStress: also kVxy
+// (stress control); kRowsAll: every row (observables).
+enum SlotRowSet : int { kRowsForces = 0, kRowsWork = 1, kRowsStress = 2, kRowsAll = 3 };
 
 // Slots [k0, k0 + count), count <= kSlotBlock, into out (kSlotRows rows of kSlotBlock).
 // Returns the largest |F|^2 of one contact among them (0 without contacts).

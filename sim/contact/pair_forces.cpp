@@ -40,7 +40,7 @@ struct Sink {
 // order, to the owner's sums and to the partners' arrays: the same additions in the same
 // order as a loop that evaluates each slot in turn and skips non-contacts (their forces are
 // zero, and subtracting +0 changes nothing).
-template <bool kObserve, bool kEnergy>
+template <int kRows>
 void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborList& list,
                const LeesEdwardsBox& box, const ContactParams& law, const ForceRequest& req, Sink sink,
                ContactSums& out, std::vector<std::int32_t>* pairs) {
@@ -54,7 +54,8 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
   const SlotInputs in{list.owner().data(), partner, p.x.data(), p.y.data(), p.ux.data(), p.uy.data(),
                       p.omega.data(), p.radius.data(), list.tangential_displacement().data(), box,
                       law.kn, law.kt, law.eta_n, law.eta_t, law.mu, req.shear_rate, req.dt,
-                      law.normal_force == NormalForce::clipped, req.update_history, kObserve};
+                      law.normal_force == NormalForce::clipped, req.update_history, kRows};
+  constexpr bool kObserve = kRows == kRowsAll, kEnergy = kRows >= kRowsWork;
   SlotBlock blk;
   const auto k_last = static_cast<std::size_t>(start[end]);
   std::size_t kb = static_cast<std::size_t>(start[begin]), kb_end = kb;
@@ -75,9 +76,9 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
       const double Fx = blk.v[kFx][m], Fy = blk.v[kFy][m];
       if constexpr (kEnergy) {
         s.dissipated += blk.v[kDissipated][m];
-        s.virial_xy += blk.v[kVxy][m];
         s.virial_yx += blk.v[kVyx][m];
       }
+      if constexpr (kRows >= kRowsStress) s.virial_xy += blk.v[kVxy][m];
       fxi += Fx;
       fyi += Fy;
       tqi -= blk.v[kTi][m];
@@ -139,11 +140,13 @@ void dispatch(std::size_t begin, std::size_t end, const Particles& p, NeighborLi
               const ContactParams& law, const ForceRequest& req, Sink sink, ContactSums& sums,
               std::vector<std::int32_t>* pairs) {
   if (req.observe)
-    pair_loop<true, true>(begin, end, p, list, box, law, req, sink, sums, pairs);
+    pair_loop<kRowsAll>(begin, end, p, list, box, law, req, sink, sums, pairs);
+  else if (req.energy && req.stress)
+    pair_loop<kRowsStress>(begin, end, p, list, box, law, req, sink, sums, pairs);
   else if (req.energy)
-    pair_loop<false, true>(begin, end, p, list, box, law, req, sink, sums, pairs);
+    pair_loop<kRowsWork>(begin, end, p, list, box, law, req, sink, sums, pairs);
   else
-    pair_loop<false, false>(begin, end, p, list, box, law, req, sink, sums, pairs);
+    pair_loop<kRowsForces>(begin, end, p, list, box, law, req, sink, sums, pairs);
 }
 
 }  // namespace

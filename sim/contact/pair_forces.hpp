@@ -35,7 +35,8 @@ struct ForceRequest {
   double dt = 0;           // for the tangential displacement update
   bool update_history = true;
   bool observe = false;    // fill ContactSums and per-particle contact counts
-  bool energy = false;     // fill virial_xy, virial_yx and dissipated (energy balance, stress control)
+  bool energy = false;     // fill virial_yx and dissipated (energy balance)
+  bool stress = false;     // with energy: also virial_xy (stress control); observe fills every sum
 };
 
 // The tangential springs' share of an affine strain step x_i += d_gamma y_i (QS, docs/MODEL.md

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "protocol_test_util.hpp"
 #include "sim/observe/block_average.hpp"
@@ -159,6 +160,12 @@ TEST(Quasistatic, AffineStepLeavesSlidingSpringsUnlessTheyUnload) {
 
 // A jammed frictional packing (N = 128, phi = 0.86, mu = 1) sheared to strain 0.1, averaged
 // from 0.03: QS (default "equilibrium" variant) or SL at the rate `rate`.
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
 RunConfig frictional_config(const std::string& kind, double strain_step, double force_tolerance, double rate = 0) {
   return parse_config(R"(
 [system]
@@ -172,9 +179,8 @@ strain = 0.1
 warmup_strain = 0.03
 )",
                       "qs frictional test",
-                      {"protocol.kind=\"" + kind + "\"", "protocol.strain_step=" + std::to_string(strain_step),
-                       "protocol.force_tolerance=" + std::to_string(force_tolerance),
-                       "protocol.shear_rate=" + std::to_string(rate),
+                      {"protocol.kind=\"" + kind + "\"", "protocol.strain_step=" + num(strain_step),
+                       "protocol.force_tolerance=" + num(force_tolerance), "protocol.shear_rate=" + num(rate),
                        "output.series_interval=" + std::string(kind == "sllod" ? "2000" : "10")});
 }
 

@@ -27,6 +27,7 @@ strain = 0.2
 warmup_strain = 0.05
 strain_step = 1e-4
 relax = "fire"
+qs_variant = "paper"
 [output]
 series_interval = 5
 checkpoint_interval = 997

@@ -74,7 +74,9 @@ TEST(Passivity, UndampedFrictionalPackingDoesNotGainEnergy) {
     EXPECT_LT(t.max, 1.01 * t.start);
     EXPECT_NEAR(t.end - t.start, -t.dissipated, 0.01 * t.start);
     EXPECT_GE(t.dissipated, -1e-12 * t.start);
-    if (mu > 0) EXPECT_GT(t.tangential, 0.0) << "the tangential springs must be loaded";
+    if (mu > 0) {
+      EXPECT_GT(t.tangential, 0.0) << "the tangential springs must be loaded";
+    }
   }
 }
 
