@@ -1,6 +1,7 @@
 // QS: quasi-static shear (MODEL.md section 4.2, paper Sec. II B): an affine strain step
-// x_i += d_gamma y_i, offset += d_gamma L, then relaxation under the contact forces alone
-// until the kinetic energy per particle is below E_th; repeated up to protocol.strain.
+// x_i += d_gamma y_i, offset += d_gamma L that also loads the tangential springs (stick rule),
+// then relaxation under the contact forces alone until force balance and KE/N < E_th
+// (qs_variant "equilibrium") or KE/N < E_th alone ("paper"); repeated up to protocol.strain.
 #pragma once
 #include "sim/protocol/run_driver.hpp"
 

@@ -1,11 +1,12 @@
 // The relaxation of quasi-static shear (MODEL.md section 4.2, paper Sec. II B "QS"): after
 // each affine strain step the grains move under the contact forces alone, dr/dt = v,
 // m dv/dt = F (no streaming term, shear rate 0), until the kinetic energy per particle is
-// below E_th. Two ways to get there:
+// below E_th and, by default, the forces balance (relaxed()). Two ways to get there:
 //   damped: the paper's plain dynamics; the contact dashpots remove the energy
 //           (velocity-Verlet steps of the simulator at shear rate 0);
 //   fire:   FIRE (Bitzek et al., PRL 97, 170201 (2006)): the same dynamics with the velocity
-//           mixed towards the force, an adaptive time step, and a stop on uphill motion.
+//           mixed towards the force, an adaptive time step (within the dashpots' explicit
+//           limit, fire_dt_max), and a stop on uphill motion.
 // One call is one step, so a checkpoint may fall inside a relaxation and resume exactly;
 // the FIRE variables live in RelaxState, which the protocol saves with its progress.
 #pragma once

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <cstdio>
 
 #include "protocol_test_util.hpp"
@@ -185,22 +186,43 @@ warmup_strain = 0.03
 }
 
 struct Steady {
-  BlockAverage S, P, Z, ratio;  // S/P row by row (its error is smaller than that of S and P)
+  BlockAverage S, P, Z, ratio;       // S/P row by row (its error is smaller than that of S and P)
+  std::map<std::int64_t, double> by_strain;  // S/P at strain k 1e-3 (rows that both runs have)
 };
 Steady steady(const std::string& path) {
   h5md::Reader r(path);
   const auto S = r.series("shear_stress").value, P = r.series("pressure").value;
   const auto Z = r.series("coordination_number").value, g = r.series("strain").value;
   std::vector<double> s, p, z, q;
+  Steady out;
   for (std::size_t k = 0; k < g.size(); ++k)
     if (g[k] >= 0.03 - 1e-12) {
       s.push_back(S[k]);
       p.push_back(P[k]);
       z.push_back(Z[k]);
       q.push_back(S[k] / P[k]);
+      const double m = g[k] / 1e-3;
+      if (std::fabs(m - std::round(m)) < 1e-6) out.by_strain[std::llround(m)] = S[k] / P[k];
     }
   EXPECT_GE(q.size(), 50u);
-  return {block_average(s), block_average(p), block_average(z), block_average(q)};
+  out.S = block_average(s);
+  out.P = block_average(p);
+  out.Z = block_average(z);
+  out.ratio = block_average(q);
+  return out;
+}
+
+// Two runs from the same packing follow each other for a while: the difference of S/P at the
+// same strains has a far smaller error than either mean. It must be below 3 of its errors plus
+// 1 % of S/P (a resolved but negligible shift is allowed).
+void expect_same_paired(const Steady& a, const Steady& b) {
+  std::vector<double> d;
+  for (const auto& [k, q] : a.by_strain)
+    if (b.by_strain.count(k)) d.push_back(q - b.by_strain.at(k));
+  ASSERT_GE(d.size(), 50u);
+  const BlockAverage m = block_average(d);
+  EXPECT_LT(std::fabs(m.mean), 3.0 * m.stderr_ + 0.01 * std::fabs(a.ratio.mean))
+      << "S/P differs by " << m.mean << " +- " << m.stderr_ << " at the same strains";
 }
 
 void expect_same(const BlockAverage& a, const BlockAverage& b, const char* what) {
@@ -210,8 +232,9 @@ void expect_same(const BlockAverage& a, const BlockAverage& b, const char* what)
 
 // QS is the low-shear limit of SL (docs/MODEL.md section 4.2): S, P, Z and S/P agree within
 // errors with SL at rate 1e-5. Measured: S/P = 0.5146 +- 0.0053 (QS) and 0.5123 +- 0.0056
-// (SL); a QS whose affine step does not load the springs gives 0.438 +- 0.010 (7 sigma off),
-// one relaxed only to the paper's KE test (E_th = 1e-7, FIRE) 0.538 +- 0.007.
+// (SL), paired difference 0.0014 +- 0.0023; a QS whose affine step does not load the springs
+// gives 0.438 +- 0.010 (paired -0.075 +- 0.008), one relaxed only to the paper's KE test
+// (E_th = 1e-7, FIRE) 0.538 +- 0.007.
 TEST(QuasistaticSlow, FrictionalQuasistaticAgreesWithSlowShear) {
   const std::string qs = test::temp_path("qs_frictional.h5"), sl = test::temp_path("sl_frictional.h5");
   ASSERT_EQ(test::run_config(frictional_config("quasistatic", 1e-4, 1e-8), qs), 0);
@@ -222,11 +245,13 @@ TEST(QuasistaticSlow, FrictionalQuasistaticAgreesWithSlowShear) {
   expect_same(a.P, b.P, "P");
   expect_same(a.Z, b.Z, "Z");
   expect_same(a.ratio, b.ratio, "S/P");
+  expect_same_paired(a, b);
 }
 
 // Quasi-static in fact: S, P and S/P of the jammed packing do not move when the strain step
 // and the force tolerance both shrink tenfold. Measured (strain 0.1, from 0.03): S/P =
-// 0.5146 +- 0.0053 at (1e-4, 1e-8) and 0.5145 +- 0.0052 at (1e-5, 1e-9).
+// 0.5146 +- 0.0053 at (1e-4, 1e-8) and 0.5145 +- 0.0052 at (1e-5, 1e-9), paired difference
+// -0.00019 +- 0.00004. The paper's KE test (E_th 1e-7 -> 1e-8) moves it by 0.020 +- 0.004.
 TEST(QuasistaticSlow, FrictionalResultsStayWhenStepAndToleranceShrinkTenfold) {
   const std::string a_path = test::temp_path("qs_frictional_a.h5"), b_path = test::temp_path("qs_frictional_b.h5");
   ASSERT_EQ(test::run_config(frictional_config("quasistatic", 1e-4, 1e-8), a_path), 0);
@@ -235,6 +260,7 @@ TEST(QuasistaticSlow, FrictionalResultsStayWhenStepAndToleranceShrinkTenfold) {
   expect_same(a.S, b.S, "S");
   expect_same(a.P, b.P, "P");
   expect_same(a.ratio, b.ratio, "S/P");
+  expect_same_paired(a, b);
 }
 
 }  // namespace
