@@ -161,8 +161,8 @@ void Simulation::stretch_rows(int t, const Stretch& run, TeamBarrier* barrier, T
   for (; k < run.count; ++k) {
     const bool stop = feedback && strain_now - feedback->strain_from >= feedback->strain_span;
     const bool last = k + 1 == run.count || stop;
-    const ForceRequest req{rate, dt, true, run.observe_last && k + 1 == run.count, track_energy || feedback,
-                           feedback != nullptr};
+    const ForceRequest req{rate, dt, true, run.observe_last && k + 1 == run.count,
+                           track_energy || feedback || track_stress, feedback || track_stress};
     const DriftSums* this_step = parts + (static_cast<std::size_t>(k) % 2) * nt;
     // Every thread takes the same decisions from the same parts.
     DriftSums drift;

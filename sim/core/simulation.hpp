@@ -90,6 +90,9 @@ class Simulation {
   double shear_work = 0.0;
   double dissipated_energy = 0.0;
   bool track_energy = true;
+  // Fill last_sums().virial_xy on steps that are not observed, as stress control's steps do
+  // (the energy books need only virial_yx).
+  bool track_stress = false;
 
   // Checks the state for NaN or overlaps beyond a diameter; throws naming step and particle.
   void check_stability() const;

@@ -36,7 +36,9 @@ inline void expect_same_state(const Simulation& a, const Simulation& b, bool bou
 // One SLLOD step at `rate`, then the SC update the protocol made between single steps before
 // the stretches (rate += dt (S0 - S)/Q, S = -virial_xy/V): the reference a stretch under
 // Simulation::StressFeedback must match bit for bit. Returns the next step's rate.
+// track_stress: a plain step fills virial_xy only when asked (stress control's own steps ask).
 inline double step_then_feedback(Simulation& sim, double rate, const Simulation::StressFeedback& law, bool observe) {
+  sim.track_stress = true;
   sim.sllod_step(rate, observe);
   const double S = -sim.last_sums().virial_xy / sim.box().area();
   return rate + sim.params().dt * (law.target_stress - S) / law.Q;

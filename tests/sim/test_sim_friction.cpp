@@ -86,9 +86,10 @@ ObliqueRun oblique_collision(const ContactParams& law, double b, double dt) {
     if (!sliding || ut_before * vt_half < 0) ut_expected = ut_before + vt_half * dt;
     else ut_expected = ut_before;
     out.max_ut_mismatch = std::max(out.max_ut_mismatch, std::abs(sim.neighbors().tangential_displacement()[0] - ut_expected));
-    // The spring opposes the displacement and the dashpot the motion: f_t = -k_t u_t - eta_t v_t.
+    // The spring opposes the displacement and the dashpot the motion: f_t = -k_t u_t - eta_t v_t,
+    // with the u_t that includes this step's motion (passive order, docs/MODEL.md section 2).
     if (!sliding) {
-      EXPECT_NEAR(c.ft, -law.kt * ut_before - law.eta_t * vt_half, 1e-12);
+      EXPECT_NEAR(c.ft, -law.kt * (ut_before + vt_half * dt) - law.eta_t * vt_half, 1e-12);
     }
     views.push_back(c);
     const double vt_now = contact_point_vt(p, c, a, bb);
@@ -154,8 +155,8 @@ namespace {
 // W(t) + k_t u_t(t)^2 / 2 <= 0 (no more energy taken out than is stored in the spring).
 struct LoopResult {
   double work = 0, stored = 0, max_excess = -INFINITY, max_cap_ratio = 0;
-  // The explicit update (force from u_t before the step, then u_t += v_t dt) gains
-  // k_t v_t^2 dt^2 / 2 per sticking step: an O(dt) bound on the excess, k_t dt/2 * int v_t^2 dt.
+  // The passive update (u_t += v_t dt, then the force from it) loses k_t v_t^2 dt^2 / 2 per
+  // sticking step: k_t dt/2 * int v_t^2 dt in all (the lagged order gained as much).
   double discretisation = 0;
   int sliding_steps = 0;
 };
@@ -207,12 +208,13 @@ TEST(TangentialPassivity, StickingSpringReturnsItsEnergy) {
   const LoopResult r = drive_loop(law, A, 0.0, 2);
   EXPECT_EQ(r.sliding_steps, 0);
   // A closed sticking loop of an elastic spring does no net work in continuous time; the
-  // explicit update leaves exactly k_t dt/2 * sum v_t^2 dt, which halves with dt.
-  EXPECT_NEAR(r.work, r.discretisation, 1e-6 * r.discretisation);
-  EXPECT_LT(r.work, 1e-2 * law.kt * A * A);
+  // passive update takes exactly k_t dt/2 * sum v_t^2 dt out of it, which halves with dt, and
+  // never gives out more than the spring stores.
+  EXPECT_NEAR(r.work, -r.discretisation, 1e-6 * r.discretisation);
+  EXPECT_LT(std::abs(r.work), 1e-2 * law.kt * A * A);
   const LoopResult half = drive_loop(law, A, 0.0, 2, 0.005);
-  EXPECT_NEAR(half.work, 0.5 * r.work, 1e-3 * r.work);
-  EXPECT_LE(r.max_excess, r.discretisation * (1 + 1e-9));
+  EXPECT_NEAR(half.work, 0.5 * r.work, 1e-3 * std::abs(r.work));
+  EXPECT_LE(r.max_excess, 1e-15);
 }
 
 TEST(TangentialPassivity, DashpotDissipatesEtaTimesMeanSquareVelocity) {
@@ -221,9 +223,10 @@ TEST(TangentialPassivity, DashpotDissipatesEtaTimesMeanSquareVelocity) {
   law.eta_t = 1.0;
   const double A = 0.01, w = 2 * std::numbers::pi / 50.0;
   const LoopResult r = drive_loop(law, A, 0.0, 2);
-  // W = -eta_t * integral v_t^2 dt = -eta_t (A w)^2 T / 2 per cycle.
+  // W = -eta_t * integral v_t^2 dt = -eta_t (A w)^2 T / 2 per cycle, less the O(dt) loss of
+  // the spring's update.
   const double expected = -law.eta_t * A * A * w * w * 50.0;
-  EXPECT_NEAR(r.work, expected, 1e-3 * std::abs(expected));
+  EXPECT_NEAR(r.work, expected - r.discretisation, 1e-4 * std::abs(expected));
 }
 
 TEST(TangentialPassivity, SlidingLoopsWithNormalLoadingAreDissipative) {
@@ -239,7 +242,7 @@ TEST(TangentialPassivity, SlidingLoopsWithNormalLoadingAreDissipative) {
       EXPECT_GT(r.sliding_steps, 1000) << "phase " << phase;
       EXPECT_LE(r.max_cap_ratio, 1.0 + 1e-12);
       // Passivity: energy taken out never exceeds the energy stored in the spring.
-      EXPECT_LE(r.max_excess, r.discretisation * (1 + 1e-9) + 1e-15) << "eta_t " << eta_t << " phase " << phase;
+      EXPECT_LE(r.max_excess, 1e-15) << "eta_t " << eta_t << " phase " << phase;
       // And the loop dissipates an amount of the order mu f_n A per cycle.
       EXPECT_LT(r.work, -0.1 * law.mu * 0.01 * A) << "eta_t " << eta_t << " phase " << phase;
     }
