@@ -18,7 +18,8 @@ enum SlotRow : std::size_t {
   kTi, kTj,         // sigma_i/2 f_t and sigma_j/2 f_t (the torques are minus these)
   kDissipated,      // energy lost in this slot this step
   kVxy, kVyx, kVxx, kVyy,  // r_a F_b
-  kElastic,         // k_n delta^2/2 + k_t u_t^2/2
+  kElastic,         // k_n delta^2/2
+  kElasticT,        // k_t u_t^2/2 (the tangential spring)
   kUtNext,          // u_t after this step (zero where the contact ended); the caller stores it
   kContact,         // 1 where delta > 0, else 0 (a double: one lane width for the whole loop)
   kSlotRows
@@ -36,8 +37,12 @@ struct SlotInputs {
   LeesEdwardsBox box;
   double kn, kt, eta_n, eta_t, mu, rate, dt;
   bool clipped, update_history;
-  bool observe;  // fill the rows that only observables read (kVyx, kVxx, kVyy, kElastic)
+  int rows;  // which rows beyond the forces, torques, u_t and kContact to fill (SlotRowSet)
 };
+
+// kRowsForces: none; kRowsWork: kDissipated and kVyx (the energy books); kRowsStress: also kVxy
+// (stress control); kRowsAll: every row (observables).
+enum SlotRowSet : int { kRowsForces = 0, kRowsWork = 1, kRowsStress = 2, kRowsAll = 3 };
 
 // Slots [k0, k0 + count), count <= kSlotBlock, into out (kSlotRows rows of kSlotBlock).
 // Returns the largest |F|^2 of one contact among them (0 without contacts).

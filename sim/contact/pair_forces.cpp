@@ -13,7 +13,7 @@ namespace {
 // Sums of one thread, kept in registers by the loop (members of a struct passed by
 // reference would be reloaded after every store through the force pointers, which may alias).
 struct LocalSums {
-  double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0, elastic = 0, dissipated = 0;
+  double virial_xy = 0, virial_xx = 0, virial_yy = 0, virial_yx = 0, elastic = 0, elastic_t = 0, dissipated = 0;
   std::int64_t contacts = 0;
   double max_force2 = 0;
 };
@@ -40,7 +40,7 @@ struct Sink {
 // order, to the owner's sums and to the partners' arrays: the same additions in the same
 // order as a loop that evaluates each slot in turn and skips non-contacts (their forces are
 // zero, and subtracting +0 changes nothing).
-template <bool kObserve, bool kEnergy>
+template <int kRows>
 void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborList& list,
                const LeesEdwardsBox& box, const ContactParams& law, const ForceRequest& req, Sink sink,
                ContactSums& out, std::vector<std::int32_t>* pairs) {
@@ -54,7 +54,8 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
   const SlotInputs in{list.owner().data(), partner, p.x.data(), p.y.data(), p.ux.data(), p.uy.data(),
                       p.omega.data(), p.radius.data(), list.tangential_displacement().data(), box,
                       law.kn, law.kt, law.eta_n, law.eta_t, law.mu, req.shear_rate, req.dt,
-                      law.normal_force == NormalForce::clipped, req.update_history, kObserve};
+                      law.normal_force == NormalForce::clipped, req.update_history, kRows};
+  constexpr bool kObserve = kRows == kRowsAll, kEnergy = kRows >= kRowsWork;
   SlotBlock blk;
   const auto k_last = static_cast<std::size_t>(start[end]);
   std::size_t kb = static_cast<std::size_t>(start[begin]), kb_end = kb;
@@ -75,8 +76,9 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
       const double Fx = blk.v[kFx][m], Fy = blk.v[kFy][m];
       if constexpr (kEnergy) {
         s.dissipated += blk.v[kDissipated][m];
-        s.virial_xy += blk.v[kVxy][m];
+        s.virial_yx += blk.v[kVyx][m];
       }
+      if constexpr (kRows >= kRowsStress) s.virial_xy += blk.v[kVxy][m];
       fxi += Fx;
       fyi += Fy;
       tqi -= blk.v[kTi][m];
@@ -96,10 +98,10 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
       }
       if constexpr (kObserve) {
         if (blk.v[kContact][m] != 0.0) {
-          s.virial_yx += blk.v[kVyx][m];
           s.virial_xx += blk.v[kVxx][m];
           s.virial_yy += blk.v[kVyy][m];
           s.elastic += blk.v[kElastic][m];
+          s.elastic_t += blk.v[kElasticT][m];
           ++s.contacts;
           pairs->push_back(static_cast<std::int32_t>(i));
           pairs->push_back(static_cast<std::int32_t>(j));
@@ -114,7 +116,8 @@ void pair_loop(std::size_t begin, std::size_t end, const Particles& p, NeighborL
   out.virial_xx = s.virial_xx;
   out.virial_yy = s.virial_yy;
   out.virial_yx = s.virial_yx;
-  out.elastic_energy = s.elastic;
+  out.elastic_energy = s.elastic + s.elastic_t;
+  out.tangential_energy = s.elastic_t;
   out.dissipated = s.dissipated;
   out.contacts = s.contacts;
   out.max_force2 = s.max_force2;
@@ -127,6 +130,7 @@ void add_sums(ContactSums& total, const ContactSums& s) {
   total.virial_xx += s.virial_xx;
   total.virial_yy += s.virial_yy;
   total.elastic_energy += s.elastic_energy;
+  total.tangential_energy += s.tangential_energy;
   total.dissipated += s.dissipated;
   total.contacts += s.contacts;
   total.max_force2 = std::max(total.max_force2, s.max_force2);
@@ -136,14 +140,41 @@ void dispatch(std::size_t begin, std::size_t end, const Particles& p, NeighborLi
               const ContactParams& law, const ForceRequest& req, Sink sink, ContactSums& sums,
               std::vector<std::int32_t>* pairs) {
   if (req.observe)
-    pair_loop<true, true>(begin, end, p, list, box, law, req, sink, sums, pairs);
+    pair_loop<kRowsAll>(begin, end, p, list, box, law, req, sink, sums, pairs);
+  else if (req.energy && req.stress)
+    pair_loop<kRowsStress>(begin, end, p, list, box, law, req, sink, sums, pairs);
   else if (req.energy)
-    pair_loop<false, true>(begin, end, p, list, box, law, req, sink, sums, pairs);
+    pair_loop<kRowsWork>(begin, end, p, list, box, law, req, sink, sums, pairs);
   else
-    pair_loop<false, false>(begin, end, p, list, box, law, req, sink, sums, pairs);
+    pair_loop<kRowsForces>(begin, end, p, list, box, law, req, sink, sums, pairs);
 }
 
 }  // namespace
+
+std::size_t load_affine_strain(NeighborList& list, const Particles& p, const LeesEdwardsBox& box,
+                               const ContactParams& law, double d_gamma) {
+  const auto& start = list.start();
+  const auto& partner = list.partner();
+  auto& ut = list.tangential_displacement();
+  std::size_t slid = 0;
+  for (std::size_t i = 0; i + 1 < start.size(); ++i)
+    for (auto k = static_cast<std::size_t>(start[i]); k < static_cast<std::size_t>(start[i + 1]); ++k) {
+      const auto j = static_cast<std::size_t>(partner[k]);
+      double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+      box.minimum_image(dx, dy);
+      const double sigma = p.radius[i] + p.radius[j], r2 = dx * dx + dy * dy;
+      if (!(r2 < sigma * sigma)) continue;
+      const double r = std::sqrt(r2), delta = sigma - r;
+      const double du = -d_gamma * dy * (dy / r);  // e_x . t = -n_y
+      const double moved = ut[k] + du;
+      const bool sticks = law.kt * std::fabs(moved) < law.mu * std::fabs(law.kn * delta);
+      if (sticks || ut[k] * du < 0.0)
+        ut[k] = moved;
+      else
+        ++slid;
+    }
+  return slid;
+}
 
 void PairForces::plan(const NeighborList& list, std::size_t n, int threads) {
   threads = std::max(1, threads);

@@ -1,11 +1,12 @@
 // The relaxation of quasi-static shear (MODEL.md section 4.2, paper Sec. II B "QS"): after
 // each affine strain step the grains move under the contact forces alone, dr/dt = v,
 // m dv/dt = F (no streaming term, shear rate 0), until the kinetic energy per particle is
-// below E_th. Two ways to get there:
+// below E_th and, by default, the forces balance (relaxed()). Two ways to get there:
 //   damped: the paper's plain dynamics; the contact dashpots remove the energy
 //           (velocity-Verlet steps of the simulator at shear rate 0);
 //   fire:   FIRE (Bitzek et al., PRL 97, 170201 (2006)): the same dynamics with the velocity
-//           mixed towards the force, an adaptive time step, and a stop on uphill motion.
+//           mixed towards the force, an adaptive time step (within the dashpots' explicit
+//           limit, fire_dt_max), and a stop on uphill motion.
 // One call is one step, so a checkpoint may fall inside a relaxation and resume exactly;
 // the FIRE variables live in RelaxState, which the protocol saves with its progress.
 #pragma once
@@ -41,6 +42,13 @@ double kinetic_energy_per_particle(const Particles& p);
 // The stop rule: KE per particle below the threshold after at least one step. For FIRE the
 // kinetic energy right after an uphill reset (velocities zeroed) says nothing about force
 // balance, so FIRE must also have run downhill for FIRE's N_min steps since its last reset.
-bool relaxed(const Particles& p, RelaxMethod method, const RelaxState& state, double energy_threshold);
+// With force_tolerance > 0 (QS "equilibrium", docs/MODEL.md section 4.2) the state must also
+// be in force balance: max_unbalanced_force below it. A KE test alone is met after one step
+// of a relaxation that starts from rest, whatever the forces.
+bool relaxed(const Particles& p, RelaxMethod method, const RelaxState& state, double energy_threshold,
+             double force_tolerance = 0);
+
+// max_i of |F_i| and 2 |tau_i| / sigma_i (the forces and torques of the last evaluation).
+double max_unbalanced_force(const Particles& p);
 
 }  // namespace granular
