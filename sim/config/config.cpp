@@ -345,6 +345,35 @@ RunConfig parse_config(const std::string& toml_text, const std::string& source,
   return c;
 }
 
+std::vector<std::string> config_differences(const std::string& resolved_a, const std::string& resolved_b) {
+  // section.key -> printed value, for the two-level tables that parse_config resolves.
+  auto flatten = [](const std::string& text) {
+    std::map<std::string, std::string> out;
+    const toml::table t = toml::parse(text);
+    for (const auto& [section, node] : t) {
+      if (const auto* tab = node.as_table()) {
+        for (const auto& [key, value] : *tab) {
+          std::ostringstream os;
+          value.visit([&os](const auto& n) { os << n; });
+          out[std::string(section.str()) + "." + std::string(key.str())] = os.str();
+        }
+      }
+    }
+    return out;
+  };
+  const auto a = flatten(resolved_a), b = flatten(resolved_b);
+  std::set<std::string> keys;
+  for (const auto& [k, v] : a) keys.insert(k);
+  for (const auto& [k, v] : b) keys.insert(k);
+  std::vector<std::string> diffs;
+  for (const auto& k : keys) {
+    const auto ia = a.find(k), ib = b.find(k);
+    const std::string va = ia == a.end() ? "absent" : ia->second, vb = ib == b.end() ? "absent" : ib->second;
+    if (va != vb) diffs.push_back(k + " = " + va + " vs " + vb);
+  }
+  return diffs;
+}
+
 RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {
   if (path.empty()) return parse_config("", "defaults", overrides);
   if (!std::filesystem::exists(path)) throw ConfigError(path + ": config file not found");

@@ -83,6 +83,10 @@ RunConfig load_config(const std::string& path, const std::vector<std::string>& o
 RunConfig parse_config(const std::string& toml_text, const std::string& source_name,
                        const std::vector<std::string>& overrides = {});
 
+// The `section.key` entries whose values differ between two resolved configs, each as
+// `section.key = A vs B` (an absent key shown as "absent"), sorted by key.
+std::vector<std::string> config_differences(const std::string& resolved_a, const std::string& resolved_b);
+
 // A commented TOML document of every key with its default, range and unit.
 std::string defaults_toml();
 

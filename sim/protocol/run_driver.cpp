@@ -68,9 +68,16 @@ bool RunDriver::prepare() {
     }
     // A file is resumable only if it was written with the same config.
     RunConfig stored = parse_config(r->config_toml(), out + ":/parameters/config");
-    if (stored.resolved_toml != config_.resolved_toml)
-      throw std::runtime_error(out + ": exists and was written with a different config "
-                               "(use another -o, or --overwrite to replace it)");
+    if (stored.resolved_toml != config_.resolved_toml) {
+      // Name what differs: a changed default of a newer granular reads the same as a user's edit.
+      std::string what;
+      for (const auto& d : config_differences(config_.resolved_toml, stored.resolved_toml))
+        what += (what.empty() ? "" : "; ") + d;
+      throw std::runtime_error(out + ": exists and was written with a different config (this run's vs the "
+                               "file's: " + what + "; a file of an earlier granular whose defaults changed "
+                               "differs too). Use another -o, or --overwrite to replace it; the file still "
+                               "reads (fit, render, export)");
+    }
     auto summary = r->attrs("summary");
     if (summary.count("completed") && summary.at("completed") == 1.0) {
       // A kill after the last commit leaves the spare beside the finished file (docs/FORMAT.md).

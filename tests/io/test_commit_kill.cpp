@@ -23,6 +23,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+std::string read_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 const char* kConfig = R"([system]
 N = 128
 phi = 0.84
@@ -162,29 +167,36 @@ TEST(CommitKill, SnapshotsOnKilledAfterObservedCommitsResumesBitForBit) {
       << "the resumed run differs from the uninterrupted one";
 }
 
-// An old-format file (every commit a whole copy) resumes with this writer and reads.
-TEST(CommitKill, FileWrittenBeforeTheSpareDesignResumesAndReads) {
+// An old-format file (every commit a whole copy, written before the spare design and before
+// the passive tangential spring and force-balance QS changed the model's defaults): it reads
+// with this reader, and `granular run` refuses to resume it, naming the file, the keys whose
+// resolved values differ and what to do (issue 27: resume or refuse clearly). Resuming it
+// would continue a run of the old model with the new one.
+TEST(CommitKill, FileWrittenBeforeTheSpareDesignReadsAndIsRefusedClearly) {
   const fs::path dir = fs::path(::testing::TempDir()) / "old_format";
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path data = fs::path(IO_TEST_DATA);
   fs::copy_file(data / "old_format_run.toml", dir / "old.toml");
   fs::copy_file(data / "old_format_run.h5", dir / "old.h5");
-  const std::string out = (dir / "old.h5").string(), fixture = (data / "old_format_run.h5").string();
+  const std::string out = (dir / "old.h5").string(), log = (dir / "run.log").string();
   {
     h5md::Reader before(out);
     ASSERT_EQ(before.frame_count(), 32u) << "the fixture is not the one described in its commit";
+    EXPECT_EQ(before.frame(-1).step, 6200);
+    EXPECT_EQ(before.series("strain").value.size(), 125u);
+    EXPECT_TRUE(before.has_checkpoint());
   }
-  const int rc = wait_status(start({GRANULAR_EXE, "run", (dir / "old.toml").string(), "-o", out, "--quiet"}));
-  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
-  h5md::Reader old(fixture), now(out);
-  ASSERT_EQ(now.frame_count(), 61u);  // frames every 200 steps to 12000
-  for (std::size_t k = 0; k < old.frame_count(); ++k)
-    EXPECT_EQ(now.frame(long(k)).position, old.frame(long(k)).position) << "frame " << k;
-  EXPECT_EQ(now.frame(-1).step, 12000);
-  EXPECT_EQ(now.attrs("summary").at("completed"), 1.0);
-  const auto s = now.series("strain");
-  EXPECT_EQ(s.value.size(), 241u);  // rows every 50 steps to 12000
+  const std::string before_bytes = read_bytes(out);
+  const std::string cmd = std::string(GRANULAR_EXE) + " run " + (dir / "old.toml").string() + " -o " + out +
+                          " --quiet > " + log + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 1) << read_bytes(log);
+  const std::string msg = read_bytes(log);
+  EXPECT_NE(msg.find(out), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--overwrite"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("protocol.relax"), std::string::npos) << "the changed default must be named: " << msg;
+  EXPECT_EQ(read_bytes(out), before_bytes) << "a refused resume must leave the file alone";
   expect_opens_elsewhere(out);
 }
 
