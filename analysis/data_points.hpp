@@ -9,11 +9,11 @@
 
 namespace granular::analysis {
 
-// Which process a steady state belongs to (MODEL.md 4.4): the decreasing-rate process of a
+// Which process a steady state belongs to (docs/MODEL.md 4.4): the decreasing-rate process of a
 // sweep is the solid branch, the increasing one the liquid branch. A constant-rate run of
 // unknown history is `steady` unless its file says otherwise (parameters/run@branch).
 enum class Branch { solid, liquid, steady };
-// The protocol that produced the point (MODEL.md 4.1-4.4).
+// The protocol that produced the point (docs/MODEL.md 4.1-4.4).
 enum class Method { sllod, quasistatic, stress, sweep };
 
 const char* name_of(Branch b);

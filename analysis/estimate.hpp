@@ -33,7 +33,7 @@ struct Estimate {
 
 // chi^2 = sum of squared normalised residuals (without robust loss) and its degrees of freedom.
 // `error_scale`: the factor sqrt(chi^2 / ndf) the covariance errors were multiplied by when
-// the reduced chi^2 exceeds 1 (MODEL.md 6); 1 when they were not scaled.
+// the reduced chi^2 exceeds 1 (docs/MODEL.md 6); 1 when they were not scaled.
 // `residual_scale`: the collapses' first pass measures the scatter of each observable's
 // normalised residuals (S, P, Z); where it exceeds 1 the attached errors of that observable
 // are multiplied by it before the final fit (so its covariance errors carry it), and

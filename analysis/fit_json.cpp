@@ -19,7 +19,7 @@ json est(const Estimate& e) {
   return j;
 }
 
-// 1 / x, the caption's convention (MODEL.md 6).
+// 1 / x, the caption's convention (docs/MODEL.md 6).
 json inverse(const Estimate& e) {
   return {{"value", number(1.0 / e.value)}, {"stderr", number(e.error / (e.value * e.value))}};
 }
@@ -123,7 +123,7 @@ json to_json(const FitReport& r) {
     put(e, "B", m.B);
     put(e, "B_P", m.B_P);
     put(e, "Z_c", m.Z_c);
-    // The paper's captions list 1/A and (probably) 1/B: MODEL.md 6.
+    // The paper's captions list 1/A and (probably) 1/B: docs/MODEL.md 6.
     if (m.A && !m.A->fixed) e["inverse_A"] = inverse(*m.A);
     if (m.B && !m.B->fixed) e["inverse_B"] = inverse(*m.B);
     if (m.B_P && !m.B_P->fixed) e["inverse_B_P"] = inverse(*m.B_P);

@@ -71,7 +71,7 @@ std::string to_markdown(const FitReport& r, const std::vector<std::string>& figu
   md << "\n## A and B in the paper's convention\n\n"
         "A, B above are as the paper prints them (S / A = Pi_S, S / (B rate^2) = C_S (phi_L - phi)^-lambda), so friction gives "
         "A > 1; the captions list 1/A (and probably 1/B). Checks from the data: A against (S/P)(mu) / (S/P)(mu_0) on the "
-        "jammed solid branch, B_S / B_P against the same ratio of the liquid branch's S / P (MODEL.md 6).\n\n"
+        "jammed solid branch, B_S / B_P against the same ratio of the liquid branch's S / P (docs/MODEL.md 6).\n\n"
         "| mu | 1/A (caption: 0.4, 0.3, 0.3, 0.3 at mu = 0.2, 0.4, 0.8, 2) | A | A from S/P | 1/B (S) | 1/B (P) | B_S / B_P | same from S/P |\n"
         "|---|---|---|---|---|---|---|---|\n";
   for (const auto& m : r.per_mu)

@@ -31,7 +31,7 @@ bool at_bound(const ceres::Problem& problem, double* param);
 // Marks `e` as at the data's edge when |e - edge| < max(3 e.error, 5e-4).
 void mark_edge(Estimate& e, double edge);
 
-// Reduced chi^2 > 1 (MODEL.md 6): multiplies the covariance errors of `es` by
+// Reduced chi^2 > 1 (docs/MODEL.md 6): multiplies the covariance errors of `es` by
 // q.scale_needed() and records the total factor in q. `prior`: the factor the residuals were
 // already divided by (the first pass's sqrt(chi^2 / ndf), so the robust loss acts in units
 // of the actual scatter); q.chi2 comes in those units and leaves in the data's own.

@@ -1,4 +1,4 @@
-// Hysteresis area (MODEL.md 6; the paper's definition of alpha):
+// Hysteresis area (docs/MODEL.md 6; the paper's definition of alpha):
 //   alpha = int_{G_1}^{G_2} dG [log10 S_+(rate) - log10 S_-(rate)],  G = log10 rate,
 // S_+ from the decreasing process (solid branch), S_- from the increasing one (liquid branch).
 #pragma once

@@ -13,7 +13,7 @@ namespace {
 
 double step(double phi, double phi_C, double w) { return 0.5 * (1.0 + std::erf((phi - phi_C) / (w * M_SQRT2))); }
 
-// The smooth step (MODEL.md 6, f = 1/2 at phi_C): F(phi) = Phi((phi - phi_C) / w).
+// The smooth step (docs/MODEL.md 6, f = 1/2 at phi_C): F(phi) = Phi((phi - phi_C) / w).
 template <typename T>
 T step_of(double phi, const T& phi_C, const T& w) {
   T F = T(0.5) * (T(1.0) + erf((T(phi) - phi_C) / (w * T(M_SQRT2))));
@@ -184,7 +184,7 @@ JammedFractionFit fit_jammed_fraction(double mu, const std::vector<JammedFractio
     chi2 += binomial_weight(p.samples, F) * (p.f() - F) * (p.f() - F);
   }
   fit.quality = {chi2, int(pts.size()) - 2};
-  // Over-dispersed counts (Pearson chi^2 / ndf > 1): errors scaled (MODEL.md 6).
+  // Over-dispersed counts (Pearson chi^2 / ndf > 1): errors scaled (docs/MODEL.md 6).
   detail::scale_errors(fit.quality, {&*fit.phi_C, &*fit.width});
 
   if (o.bootstrap > 1) {

@@ -1,4 +1,4 @@
-// Jammed fraction f(phi) (MODEL.md 6): the fraction of quasi-static samples whose window-
+// Jammed fraction f(phi) (docs/MODEL.md 6): the fraction of quasi-static samples whose window-
 // averaged shear stress exceeds S_th, and phi_C(mu) where f = 1/2, from a fit of the smooth
 // step  f(phi) = Phi((phi - phi_C) / w),  Phi(x) = [1 + erf(x / sqrt 2)] / 2.
 #pragma once

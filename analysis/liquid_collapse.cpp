@@ -333,7 +333,7 @@ LiquidCollapseFit fit_liquid_collapse(std::vector<LiquidPoint> points, const Liq
   else ++free_params;
   fit.quality = chi2_of(D, q, free_params);
   fit.residual_correlation = D.R[1];
-  {  // reduced chi^2 > 1: covariance errors scaled by sqrt(chi^2 / ndf) (MODEL.md 6)
+  {  // reduced chi^2 > 1: covariance errors scaled by sqrt(chi^2 / ndf) (docs/MODEL.md 6)
     std::vector<Estimate*> all = {&fit.C_S, &fit.C_P, &fit.lambda};
     for (auto& pm : fit.per_mu) {
       all.push_back(&pm.phi_L);

@@ -1,4 +1,4 @@
-// Liquid-branch collapse (MODEL.md 6; the paper's Bagnold scaling of the liquid branch):
+// Liquid-branch collapse (docs/MODEL.md 6; the paper's Bagnold scaling of the liquid branch):
 //   S / (B_S(mu) rate^2) = C_S (phi_L(mu) - phi)^(-lambda),
 //   P / (B_P(mu) rate^2) = C_P (phi_L(mu) - phi)^(-lambda),
 // all mu at once: phi_L(mu), B_S(mu), B_P(mu) per mu, C_S, C_P, lambda shared. B of the
@@ -27,7 +27,7 @@ struct LiquidCollapseOptions : FitOptions {
   double max_rate = std::numeric_limits<double>::infinity();  // drops points above this rate
 };
 
-// Which liquid-branch points are in the Bagnold regime (MODEL.md 6; docs/ANALYSIS.md):
+// Which liquid-branch points are in the Bagnold regime (docs/MODEL.md 6; docs/ANALYSIS.md):
 // the local exponent s = d ln S / d ln rate at a point (least-squares slope over the point
 // and its neighbours in rate, with its error sigma_s from the S errors) must satisfy
 // |s - 2| <= tolerance + 2 sigma_s. A finite `max_rate` (--liquid-max-rate) overrides the

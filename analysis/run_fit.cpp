@@ -145,7 +145,7 @@ FitReport analyze(const RunSet& runs, const AnalysisOptions& o) {
         row.B = l.B_S ? l.B_S : std::optional<Estimate>(Estimate::held(1.0));
         row.B_P = l.B_P ? l.B_P : std::optional<Estimate>(Estimate::held(1.0));
       }
-    // The convention checks (MODEL.md 6), relative to the smallest mu of each level list.
+    // The convention checks (docs/MODEL.md 6), relative to the smallest mu of each level list.
     auto level_ratio = [&](const std::vector<FrictionLevel>& lv) -> std::optional<Estimate> {
       if (lv.empty() || lv.front().mu == mu) return std::nullopt;
       for (const auto& l : lv)

@@ -34,7 +34,7 @@ struct AnalysisOptions {
 
 // The paper's per-mu numbers, from the free-exponent fits (absent: see not_fitted).
 // A and B are in the paper's printed convention, S / A = Pi_S and S / (B rate^2) = ...; the
-// paper's captions list 1/A (MODEL.md 6), so the checks from the data sit beside them:
+// paper's captions list 1/A (docs/MODEL.md 6), so the checks from the data sit beside them:
 // A_from_friction = (S/P)(mu) / (S/P)(mu_0) on the jammed solid branch (P collapses with no
 // factor), B_ratio = B_S / B_P against B_ratio_from_friction, the same ratio of the liquid
 // branch's S / P.

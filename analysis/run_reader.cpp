@@ -66,7 +66,7 @@ std::optional<BlockAverage> window_average(const h5md::Reader& r, const std::str
   return block_average(window, o.min_blocks);
 }
 
-// Z is the coordination number of the network without rattlers (MODEL.md 6): from the
+// Z is the coordination number of the network without rattlers (docs/MODEL.md 6): from the
 // summary's Z_nonrattler_*, else the coordination_number_nonrattler series. A file with
 // neither gets Z.error = 0, which the fits read as "no coordination number" (never the
 // rattler-inclusive Z, which is not the isostatic count).
@@ -131,7 +131,7 @@ void read_sweep(const h5md::Reader& r, RunData& out, const ReadOptions& o) {
     p.rate = col("shear_rate", i);
     p.S = {col("S", i), col("S_err", i)};
     p.P = {col("P", i), col("P_err", i)};
-    // Z without rattlers (MODEL.md 6): the table's Z counts rattlers, so a table column
+    // Z without rattlers (docs/MODEL.md 6): the table's Z counts rattlers, so a table column
     // Z_nonrattler or the row's window of the series; else no Z (error 0).
     if (t.columns.count("Z_nonrattler")) p.Z = {col("Z_nonrattler", i), col("Z_nonrattler_err", i)};
     else if (r.has_series("coordination_number_nonrattler") && r.has_series("strain") && t.columns.count("strain_begin") &&

@@ -431,7 +431,7 @@ SolidCollapseFit fit_solid_collapse(std::vector<SolidPoint> points, const SolidC
   }
   fit.quality = chi2_of(D, q, free_params);
   fit.residual_correlation = {D.R[1], D.R[2], D.R[5]};
-  {  // reduced chi^2 > 1: every covariance error scaled by sqrt(chi^2 / ndf) (MODEL.md 6)
+  {  // reduced chi^2 > 1: every covariance error scaled by sqrt(chi^2 / ndf) (docs/MODEL.md 6)
     std::vector<Estimate*> all = {&fit.c_S, &fit.c_P, &fit.beta};
     if (fit.d) all.push_back(&*fit.d);
     if (fit.zeta) all.push_back(&*fit.zeta);

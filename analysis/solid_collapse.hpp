@@ -1,4 +1,4 @@
-// Solid-branch collapse (MODEL.md 6; paper Eqs. for phi > phi_S):
+// Solid-branch collapse (docs/MODEL.md 6; paper Eqs. for phi > phi_S):
 //   P = Pi_P(phi - phi_S(mu)),   S / A(mu) = Pi_S(phi - phi_S(mu)),   Pi(x) = c x^beta (x > 0),
 //   Z - Z_c(mu) = d (phi - phi_S(mu))^zeta,
 // fitted for all mu at once in one Ceres problem: phi_S(mu), A(mu), Z_c(mu) per mu, and

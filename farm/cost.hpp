@@ -1,5 +1,5 @@
 // The cost of a run before it runs: MD steps from the protocol's own length rules
-// (MODEL.md section 4), particle-steps = N x steps, and core-hours at a measured speed.
+// (docs/MODEL.md section 4), particle-steps = N x steps, and core-hours at a measured speed.
 #pragma once
 #include <cstdint>
 #include <string>

@@ -1,4 +1,4 @@
-// Coordination number on the solid branch (MODEL.md 6; paper Fig. 11): Z - Z_c(mu) against
+// Coordination number on the solid branch (docs/MODEL.md 6; paper Fig. 11): Z - Z_c(mu) against
 // phi - phi_S(mu) on log axes with the fitted d x^zeta.
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// The jammed fraction f(phi) per mu with its fitted step Phi((phi - phi_C) / w) (MODEL.md 6;
+// The jammed fraction f(phi) per mu with its fitted step Phi((phi - phi_C) / w) (docs/MODEL.md 6;
 // paper Figs. 6, 10). Error bars: the binomial standard error sqrt(f (1 - f) / n).
 #include <cmath>
 

@@ -1,4 +1,4 @@
-// The liquid-branch (Bagnold) collapse (MODEL.md 6; paper Fig. 12): S / (B_S(mu) rate^2) and
+// The liquid-branch (Bagnold) collapse (docs/MODEL.md 6; paper Fig. 12): S / (B_S(mu) rate^2) and
 // P / (B_P(mu) rate^2) against phi_L(mu) - phi on log axes with the fitted C y^-lambda.
 #include <cmath>
 

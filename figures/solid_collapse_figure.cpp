@@ -1,4 +1,4 @@
-// The solid-branch collapse (MODEL.md 6; paper Fig. 8): S / A(mu) and P against
+// The solid-branch collapse (docs/MODEL.md 6; paper Fig. 8): S / A(mu) and P against
 // phi - phi_S(mu) on log axes, one colour per mu, with the fitted power law c x^beta.
 #include <cmath>
 

@@ -91,7 +91,7 @@ std::vector<std::string> config_differences(const std::string& resolved_a, const
 std::string defaults_toml();
 
 // Shortest head-on collision time of the linear spring-dashpot, pi / sqrt(2 k_n/m - (eta_n/m)^2)
-// for the reduced mass m/2 (MODEL.md section 2; about pi with the defaults).
+// for the reduced mass m/2 (docs/MODEL.md section 2; about pi with the defaults).
 double collision_time(const ContactParams& c, double mass);
 // Largest accepted dt: 0.2 of the shortest of the collision time, the tangential oscillation
 // time and the explicit-dashpot times 2 m_e/eta (0.0667 with the defaults).

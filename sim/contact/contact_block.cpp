@@ -6,7 +6,7 @@
 
 namespace granular {
 
-// The contact law of contact_law.hpp (MODEL.md section 2) for slots [k0, k0 + count), same
+// The contact law of contact_law.hpp (docs/MODEL.md section 2) for slots [k0, k0 + count), same
 // operations in the same order as evaluate_contact, so every value is bit for bit that of a
 // scalar evaluation. This file is compiled with -fno-math-errno (the argument of sqrt is a sum
 // of squares; errno would keep sqrt scalar), -ffp-contract=off (fused multiply-adds would

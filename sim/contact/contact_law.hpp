@@ -1,4 +1,4 @@
-// The frictional contact law of MODEL.md section 2 (paper Sec. II A), force on i from j.
+// The frictional contact law of docs/MODEL.md section 2 (paper Sec. II A), force on i from j.
 //
 //   normal:     h_n = k_n delta - eta_n v_n,   f_n = max(h_n, 0) (clipped) or h_n (unclipped)
 //   tangential: h_t = -k_t u_t' - eta_t v_t,   f_t = sign(h_t) min(|h_t|, mu |f_n|)
@@ -8,7 +8,7 @@
 //   v_t = (v_i - v_j) . t - (sigma_i omega_i + sigma_j omega_j) / 2,  t = (-n_y, n_x)
 // The force on i is f_n n + f_t t, on j the opposite; torques -(sigma/2) f_t on both.
 // The paper prints k_t u_t and "+" for the rotation term with clockwise omega and the other
-// orientation of u_t; MODEL.md fixes the signs so both spring and dashpot oppose the motion.
+// orientation of u_t; docs/MODEL.md fixes the signs so both spring and dashpot oppose the motion.
 #pragma once
 #include <cmath>
 

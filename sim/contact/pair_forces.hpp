@@ -1,6 +1,6 @@
 // The pair loop: the contact law of contact_law.hpp over the Verlet list, written once.
 // Forces use lab-frame relative velocities: for the minimum-image separation dy, the lab
-// velocity difference is (u_i - u_j) + shear_rate * dy e_x (MODEL.md section 3).
+// velocity difference is (u_i - u_j) + shear_rate * dy e_x (docs/MODEL.md section 3).
 #pragma once
 #include <cstdint>
 #include <utility>

@@ -1,4 +1,4 @@
-// Square periodic box with Lees-Edwards boundaries (MODEL.md section 3).
+// Square periodic box with Lees-Edwards boundaries (docs/MODEL.md section 3).
 // Flow along x, gradient along y. The periodic image one box above is displaced by
 // +offset along x and moves with velocity shear_rate * L relative to the primary cell.
 #pragma once

@@ -1,4 +1,4 @@
-// Initial states: the bidisperse-by-four packing of MODEL.md section 1 at area fraction phi,
+// Initial states: the bidisperse-by-four packing of docs/MODEL.md section 1 at area fraction phi,
 // from a seed, and the relaxation of its overlaps before shear starts.
 #pragma once
 #include <cstdint>

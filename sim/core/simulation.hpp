@@ -39,7 +39,7 @@ class Simulation {
   // count calls of sllod_step, with one pass over the state fewer per step (each second half
   // kick is done in the next step's first pass).
   void sllod_steps(double shear_rate, std::int64_t count, bool observe_last);
-  // Stress control (MODEL.md, SC): after each step the rate follows d(rate)/dt = (S0 - S)/Q by
+  // Stress control (docs/MODEL.md, SC): after each step the rate follows d(rate)/dt = (S0 - S)/Q by
   // explicit Euler, rate += dt (S0 - S)/Q, with S = -virial_xy/V of that step's contact forces.
   // A stretch with this feedback ends early, after the step at which strain - strain_from
   // reaches strain_span (all threads see the same strain, so they stop together).
@@ -82,7 +82,7 @@ class Simulation {
   double time = 0.0;
   double strain = 0.0;
   double shear_rate = 0.0;  // the rate of the last step (part of the state for SC)
-  // Energy bookkeeping of SLLOD steps (MODEL.md section 3): the work done by the shear,
+  // Energy bookkeeping of SLLOD steps (docs/MODEL.md section 3): the work done by the shear,
   // integral of -shear_rate V P_yx dt (sum r_y F_x and the kinetic term, not the S of paper
   // Eq. 1, which is sum r_x F_y), and the energy dissipated in the contacts. With the
   // stored energy H = kinetic + rotational + elastic, W - D - (H - H_0) = 0 up to the

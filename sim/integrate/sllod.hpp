@@ -1,4 +1,4 @@
-// Velocity-Verlet integration of the SLLOD equations (paper Eqs. 3-4, MODEL.md section 3):
+// Velocity-Verlet integration of the SLLOD equations (paper Eqs. 3-4, docs/MODEL.md section 3):
 //   dr_i/dt = p_i/m + shear_rate y_i e_x,   dp_i/dt = F_i - shear_rate p_iy e_x,
 //   d omega_i/dt = tau_i / I_i,
 // in peculiar velocities u = p/m. A step is kick(dt/2), drift(dt), forces, kick(dt/2);

@@ -10,7 +10,7 @@
 //     |u'| <= (|u| + dt F/m) (1 + rate dt/2)^2;
 //   * a drift moves a pair apart by at most dt (2 v (1 + rate dt/2) + rate |dy|), with
 //     |dy| < sigma_max + 2 skin for any pair that may touch (a valid list);
-//   * the normal force of a contact (MODEL.md section 2, clipped or not) is at most
+//   * the normal force of a contact (docs/MODEL.md section 2, clipped or not) is at most
 //     k_n delta + eta_n |v_n|, with |v_n| <= 2 v + rate |dy|, and the tangential one at most
 //     mu |f_n|, so |f| <= (1 + mu) |f_n|; a contact's k_n delta at step k - 1 is at most its
 //     |F| plus eta_n |v_n|;

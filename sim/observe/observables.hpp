@@ -1,4 +1,4 @@
-// Observables of MODEL.md section 5 as free functions of the simulator state.
+// Observables of docs/MODEL.md section 5 as free functions of the simulator state.
 #pragma once
 #include <cstdint>
 #include <vector>

@@ -1,4 +1,4 @@
-// Dispatch on protocol.kind (MODEL.md section 4): each protocol is its own small file.
+// Dispatch on protocol.kind (docs/MODEL.md section 4): each protocol is its own small file.
 #pragma once
 #include "sim/protocol/run_driver.hpp"
 

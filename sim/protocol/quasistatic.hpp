@@ -1,4 +1,4 @@
-// QS: quasi-static shear (MODEL.md section 4.2, paper Sec. II B): an affine strain step
+// QS: quasi-static shear (docs/MODEL.md section 4.2, paper Sec. II B): an affine strain step
 // x_i += d_gamma y_i, offset += d_gamma L that also loads the tangential springs (stick rule),
 // then relaxation under the contact forces alone until force balance and KE/N < E_th
 // (qs_variant "equilibrium") or KE/N < E_th alone ("paper"); repeated up to protocol.strain.

@@ -1,4 +1,4 @@
-// The relaxation of quasi-static shear (MODEL.md section 4.2, paper Sec. II B "QS"): after
+// The relaxation of quasi-static shear (docs/MODEL.md section 4.2, paper Sec. II B "QS"): after
 // each affine strain step the grains move under the contact forces alone, dr/dt = v,
 // m dv/dt = F (no streaming term, shear rate 0), until the kinetic energy per particle is
 // below E_th and, by default, the forces balance (relaxed()). Two ways to get there:

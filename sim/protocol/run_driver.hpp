@@ -27,7 +27,7 @@ struct RunOptions {
 
 struct SummaryStats {
   double S_mean = 0, S_err = 0, P_mean = 0, P_err = 0, Z_mean = 0, Z_err = 0, T_mean = 0, T_err = 0;
-  double Z_nonrattler_mean = 0, Z_nonrattler_err = 0;  // Z of the network without rattlers (MODEL.md 6)
+  double Z_nonrattler_mean = 0, Z_nonrattler_err = 0;  // Z of the network without rattlers (docs/MODEL.md 6)
   double window_strain_begin = 0, window_strain_end = 0;
   std::size_t block_size = 0, rows = 0;  // rows == 0: no measuring window (run shorter than its warm-up)
   bool converged = false;                // the block average of S found its plateau

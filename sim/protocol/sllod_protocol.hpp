@@ -1,4 +1,4 @@
-// SL: constant shear rate under SLLOD + Lees-Edwards (MODEL.md section 4.1).
+// SL: constant shear rate under SLLOD + Lees-Edwards (docs/MODEL.md section 4.1).
 #pragma once
 #include "sim/protocol/run_driver.hpp"
 

@@ -1,4 +1,4 @@
-// SC: stress control (MODEL.md section 4.3, paper Sec. II B): SLLOD with the shear rate as a
+// SC: stress control (docs/MODEL.md section 4.3, paper Sec. II B): SLLOD with the shear rate as a
 // dynamical variable, d(gamma_dot)/dt = (S0 - S) / Q, S the contact shear stress (paper
 // Eq. 1) of the current step.
 #pragma once

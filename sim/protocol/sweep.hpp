@@ -1,4 +1,4 @@
-// The hysteresis sweep (MODEL.md section 4.4, paper Sec. III A): SLLOD at the rates
+// The hysteresis sweep (docs/MODEL.md section 4.4, paper Sec. III A): SLLOD at the rates
 // gamma_dot_k = gamma_dot_0 a^-k, k = 0..N_s (decreasing process), then k = N_s..0
 // (increasing process), N_s = ln(rate_max/rate_min) / ln a (2 ln 10 / ln a for the paper's
 // 5e-4 .. 5e-6). At each rate the run waits wait_strain (tau_w = 0.4 / gamma_dot), then

@@ -33,7 +33,7 @@ inline void write_summary_run(const std::string& path, const h5md::FileHeader& h
 }
 
 inline std::map<std::string, double> summary(double S, double S_err, double P, double P_err, double Z = 0, double Z_err = 0) {
-  // Z planted as the coordination number without rattlers (what the fits read, MODEL.md 6);
+  // Z planted as the coordination number without rattlers (what the fits read, docs/MODEL.md 6);
   // Z_mean, which counts rattlers, gets a different value that no fit may use.
   return {{"S_mean", S}, {"S_err", S_err}, {"P_mean", P}, {"P_err", P_err}, {"Z_mean", Z + 0.7}, {"Z_err", Z_err},
           {"Z_nonrattler_mean", Z}, {"Z_nonrattler_err", Z_err},

@@ -10,7 +10,7 @@
 
 namespace granular::analysis::synth {
 
-// The solid branch near the paper's values (MODEL.md 7): A = 1, 0.4, 0.3, 0.3.
+// The solid branch near the paper's values (docs/MODEL.md 7): A = 1, 0.4, 0.3, 0.3.
 struct SolidTruth {
   std::vector<double> mu = {0.0, 0.2, 0.8, 2.0};
   std::vector<double> phi_S = {0.843, 0.823, 0.805, 0.79};
@@ -40,7 +40,7 @@ inline std::vector<SolidPoint> solid_data(const SolidTruth& t, std::mt19937_64& 
   return out;
 }
 
-// The liquid branch: B_S = 1, 0.5, 0.25, 0.25 and B_P = 1, 0.9, 0.25, 0.25 (MODEL.md 7).
+// The liquid branch: B_S = 1, 0.5, 0.25, 0.25 and B_P = 1, 0.9, 0.25, 0.25 (docs/MODEL.md 7).
 struct LiquidTruth {
   std::vector<double> mu = {0.0, 0.4, 1.2, 2.0};
   std::vector<double> phi_L = {0.845, 0.83, 0.815, 0.81};

@@ -1,4 +1,4 @@
-// Coverage of the reported error bars (issue 23 item 4; MODEL.md 6 "Errors"): planted data
+// Coverage of the reported error bars (issue 23 item 4; docs/MODEL.md 6 "Errors"): planted data
 // whose noise is NOT the fits' own error model - S and P of one window correlated, Z
 // correlated with them, the attached errors too small by a factor (as a block average
 // can be), or a slightly curved Pi_S with heavy-tailed noise - fitted over many seeds. For
@@ -77,7 +77,7 @@ double unit(std::mt19937_64& rng, int dof) {
   return g(rng) / std::sqrt(c(rng) / dof) * std::sqrt((dof - 2.0) / dof);
 }
 
-// The solid branch (MODEL.md 6) in the paper's convention: A = (S/P)(mu) / (S/P)(0) > 1.
+// The solid branch (docs/MODEL.md 6) in the paper's convention: A = (S/P)(mu) / (S/P)(0) > 1.
 struct SolidTruth {
   std::vector<double> mu = {0.0, 0.4, 2.0};
   std::vector<double> phi_S = {0.843, 0.82, 0.79};

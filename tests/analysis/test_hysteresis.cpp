@@ -8,7 +8,7 @@
 using namespace granular::analysis;
 
 namespace {
-// Rates gamma_0 a^-k, k = 0..N_s, a = 10^0.1, gamma_0 = 5e-4 (MODEL.md 4.4).
+// Rates gamma_0 a^-k, k = 0..N_s, a = 10^0.1, gamma_0 = 5e-4 (docs/MODEL.md 4.4).
 FlowCurve branch(Branch b, double rel_err, std::mt19937_64* rng) {
   FlowCurve c;
   c.mu = 2.0, c.phi = 0.79, c.branch = b;

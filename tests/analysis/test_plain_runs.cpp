@@ -2,7 +2,7 @@
 // phi = 0.85-0.89, rate 1e-4, run by the simulator and given to `granular fit`'s analysis.
 // Each run is branch `steady` (no history); jammed steady states above phi_C are solid-branch
 // states (docs/ANALYSIS.md "Which points enter"), so phi_S(0) must come out near the 2D
-// frictionless jamming point 0.84 (MODEL.md 7; independent of this code), with an error bar.
+// frictionless jamming point 0.84 (docs/MODEL.md 7; independent of this code), with an error bar.
 // Also: a run shorter than its warm-up has no measuring window, and says so.
 #include <gtest/gtest.h>
 
@@ -87,7 +87,7 @@ TEST(PlainRuns, AnExplicitBranchInTheConfigIsRead) {
   const RunData d = read_run(dir + "/liq.h5");
   ASSERT_EQ(d.points.size(), 1u);
   EXPECT_EQ(d.points[0].branch, Branch::liquid);
-  h5md::Reader f(dir + "/liq.h5");  // Z is the coordination number without rattlers (MODEL.md 6)
+  h5md::Reader f(dir + "/liq.h5");  // Z is the coordination number without rattlers (docs/MODEL.md 6)
   EXPECT_EQ(d.points[0].Z.value, f.attrs("summary").at("Z_nonrattler_mean"));
   EXPECT_NE(d.points[0].Z.value, f.attrs("summary").at("Z_mean"));
 }

@@ -22,7 +22,7 @@ struct Truth {
   std::vector<double> mu = {0.0, 2.0};
   std::vector<double> phi_C = {0.843, 0.795}, width = {0.003, 0.003};
   // A in the paper's printed convention, S / A = Pi_S: friction raises S / P, so A(2) > 1 and
-  // the caption's 0.3 is 1/A (MODEL.md 6).
+  // the caption's 0.3 is 1/A (docs/MODEL.md 6).
   std::vector<double> phi_S = {0.843, 0.780}, A = {1.0, 1.0 / 0.3}, Z_c = {4.0, 3.1};
   std::vector<double> phi_L = {0.848, 0.810}, B_S = {1.0, 4.0}, B_P = {1.0, 2.0};
   double c_S = 0.08, c_P = 0.35, d = 3.0, C_S = 2e-3, C_P = 6e-3;
@@ -175,7 +175,7 @@ TEST_F(RunFit, WritesFitJsonWithThePlantedNumbersWithinThreeErrors) {
     if (m == 1) {
       EXPECT_LT(pull(e["A"], t.A[1]), 3.0) << e["A"];
       EXPECT_LT(pull(e["B"], t.B_S[1]), 3.0) << e["B"];
-      // The caption's convention and the consistency checks from the data (MODEL.md 6).
+      // The caption's convention and the consistency checks from the data (docs/MODEL.md 6).
       EXPECT_LT(pull(e["inverse_A"], 0.3), 3.0) << e["inverse_A"];
       EXPECT_LT(pull(e["A_from_S_over_P"], t.A[1]), 3.0) << e["A_from_S_over_P"];
       EXPECT_LT(pull(e["inverse_B"], 0.25), 3.0) << e["inverse_B"];

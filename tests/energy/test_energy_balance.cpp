@@ -1,5 +1,5 @@
 // Energy balance of sheared runs: shear work = dissipation + change of stored energy
-// (kinetic + rotational + elastic), MODEL.md sections 2-3.
+// (kinetic + rotational + elastic), docs/MODEL.md sections 2-3.
 #include <gtest/gtest.h>
 
 #include <cmath>

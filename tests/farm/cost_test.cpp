@@ -1,4 +1,4 @@
-// The cost rules against the protocols' own length formulas (MODEL.md section 4).
+// The cost rules against the protocols' own length formulas (docs/MODEL.md section 4).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -54,7 +54,7 @@ series_interval = 20
         S.push_back(t.columns.at("S")[k]);
       }
     ASSERT_EQ(rate.size(), 5u);
-    // The rates are the sweep's (MODEL.md section 4.4: rate_max a^-k), not what the test assumed.
+    // The rates are the sweep's (docs/MODEL.md section 4.4: rate_max a^-k), not what the test assumed.
     for (std::size_t k = 0; k < rate.size(); ++k) {
       const double expected = 1e-2 * std::pow(1.7782794100389228, -double(branch == 0 ? k : 4 - k));
       EXPECT_NEAR(rate[k], expected, 1e-9 * expected) << "branch " << branch << " point " << k;

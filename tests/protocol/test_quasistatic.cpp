@@ -1,4 +1,4 @@
-// QS (MODEL.md section 4.2): a jammed frictionless packing has a finite yield stress that
+// QS (docs/MODEL.md section 4.2): a jammed frictionless packing has a finite yield stress that
 // does not depend on the strain step; below jamming the relaxed stress stays under S_th.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// SC (MODEL.md section 4.3): d(rate)/dt = (S0 - S)/Q drives the shear rate to the value at
+// SC (docs/MODEL.md section 4.3): d(rate)/dt = (S0 - S)/Q drives the shear rate to the value at
 // which the flow carries S0; in the steady state the time mean of S is S0.
 #include <gtest/gtest.h>
 
@@ -58,9 +58,9 @@ series_interval = 100
   EXPECT_NEAR(test::summary(path, "shear_rate_mean"), 0.5 * (a + b), 0.01 * a);
 }
 
-// The controller's law itself (MODEL.md section 4.3), step by step: with a row after every
+// The controller's law itself (docs/MODEL.md section 4.3), step by step: with a row after every
 // step, the rate of row k+1 must be the rate of row k plus dt (S0 - S_k)/Q, S_k the row's
-// shear stress (-virial_xy/V of the contact forces, MODEL.md section 5). The increments are
+// shear stress (-virial_xy/V of the contact forces, docs/MODEL.md section 5). The increments are
 // computed here from the recorded series: a wrong sign, gain, stress or an integral term fails.
 TEST(StressControl, RateFollowsTheControlLawStepByStep) {
   const std::string path = test::temp_path("sc_law.h5");

@@ -1,5 +1,5 @@
 // The hysteresis sweep visits gamma_dot_k = gamma_dot_0 a^-k, k = 0..N_s then N_s..0, with
-// N_s = 2 ln 10 / ln a for the paper's 5e-4 .. 5e-6 (MODEL.md section 4.4), and its file
+// N_s = 2 ln 10 / ln a for the paper's 5e-4 .. 5e-6 (docs/MODEL.md section 4.4), and its file
 // table follows the visiting order with contiguous windows and one snapshot per window.
 #include <gtest/gtest.h>
 

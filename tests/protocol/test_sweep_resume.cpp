@@ -1,6 +1,6 @@
 // A sweep killed with SIGKILL part way resumes from its file without redoing finished rates
 // and ends with exactly the file an uninterrupted run writes (the checkpoint restores the
-// memory order, the neighbour list and the contact history, MODEL.md section 4.4 / FORMAT).
+// memory order, the neighbour list and the contact history, docs/MODEL.md section 4.4 / FORMAT).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>

@@ -1,4 +1,4 @@
-# Physics tests of the simulator core (MODEL.md sections 1-3 and 5). One executable per topic;
+# Physics tests of the simulator core (docs/MODEL.md sections 1-3 and 5). One executable per topic;
 # reference_forces.hpp is the plain O(N^2) force routine the fast kernel must match.
 include(GoogleTest)
 function(granular_sim_test name source)

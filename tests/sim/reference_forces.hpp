@@ -1,5 +1,5 @@
 // The plain reference of the contact forces: every pair of particles, every one of the nine
-// periodic images, the formulas of MODEL.md section 2 written out again from the text (not
+// periodic images, the formulas of docs/MODEL.md section 2 written out again from the text (not
 // through contact_law.hpp or LeesEdwardsBox), lab-frame velocities. O(N^2) and obviously
 // correct; the fast kernel (PairForces over the NeighborList) must reproduce it.
 #pragma once
@@ -29,7 +29,7 @@ struct ReferenceForces {
 };
 
 // Nearest image of b seen from a in a square box of side L whose upper image is displaced by
-// `offset` along x (MODEL.md section 3): search images (kx, ky) in {-1, 0, 1}^2 (plus the x
+// `offset` along x (docs/MODEL.md section 3): search images (kx, ky) in {-1, 0, 1}^2 (plus the x
 // wrap of the offset) by brute force. Returns dx, dy and the image index ky.
 inline void reference_nearest_image(double xa, double ya, double xb, double yb, double L, double offset,
                                     double& dx, double& dy, int& ky_best) {
@@ -79,7 +79,7 @@ inline ReferenceForces reference_forces(const Particles& p, double L, double off
       const double hn = law.kn * delta - law.eta_n * vn;
       double fn = hn;
       if (law.normal_force == NormalForce::clipped) fn = hn > 0 ? hn : 0.0;
-      // MODEL.md section 2, passive order: first the step's motion, u = u_t + v_t dt, then the
+      // docs/MODEL.md section 2, passive order: first the step's motion, u = u_t + v_t dt, then the
       // spring force from that u; the stick rule decides whether u is kept. dt = 0: the
       // stored u_t as it is (a force refresh).
       const double ut = ut_of(static_cast<std::int32_t>(a), static_cast<std::int32_t>(b));

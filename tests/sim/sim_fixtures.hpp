@@ -17,7 +17,7 @@ struct Disk {
   double x, y, ux = 0, uy = 0, omega = 0, diameter = 1.0;
 };
 
-// Disks of mass 1 with the uniform-disk moment of inertia I = m sigma^2 / 8 (MODEL.md section 1).
+// Disks of mass 1 with the uniform-disk moment of inertia I = m sigma^2 / 8 (docs/MODEL.md section 1).
 inline Particles make_disks(const std::vector<Disk>& disks) {
   Particles p;
   p.resize(disks.size());
@@ -82,7 +82,7 @@ inline std::set<IdPair> brute_pairs(const Particles& p, const LeesEdwardsBox& bo
   return s;
 }
 
-// A random state of MODEL.md section 1 with random peculiar and angular velocities.
+// A random state of docs/MODEL.md section 1 with random peculiar and angular velocities.
 inline Particles random_moving_state(std::int64_t n, double phi, std::uint64_t seed, double speed,
                                      LeesEdwardsBox& box) {
   Particles p = random_particles(n, phi, seed, 0.125, box);

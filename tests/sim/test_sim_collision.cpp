@@ -1,4 +1,4 @@
-// Two-disk head-on collision against the linear spring-dashpot (MODEL.md section 2).
+// Two-disk head-on collision against the linear spring-dashpot (docs/MODEL.md section 2).
 // Reduced mass m_eff = m/2, gamma = eta_n / (2 m_eff), omega = sqrt(k_n/m_eff - gamma^2).
 //  unclipped: the overlap is a damped half-oscillation, e = exp(-gamma pi / omega), duration pi/omega.
 //  clipped:   the force ends when k_n delta = eta_n v_n, before the overlap does; e from a
@@ -128,7 +128,7 @@ TEST(HeadOnCollision, ClippedRestitutionMatchesTheFineStepOde) {
 }
 
 TEST(HeadOnCollision, DefaultCollisionLastsAboutPi) {
-  // MODEL.md section 2: with k_n = m = eta_n = 1 a head-on collision lasts about pi sqrt(m/k_n);
+  // docs/MODEL.md section 2: with k_n = m = eta_n = 1 a head-on collision lasts about pi sqrt(m/k_n);
   // the unclipped overlap lasts exactly pi / omega = pi, the config's collision_time says so.
   const ContactParams law = law_with(1.0, NormalForce::unclipped);
   EXPECT_NEAR(analytic_duration(law), std::numbers::pi, 1e-12);

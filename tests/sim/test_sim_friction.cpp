@@ -1,4 +1,4 @@
-// The tangential law of MODEL.md section 2: Cundall-Strack spring-dashpot, Coulomb cap, the
+// The tangential law of docs/MODEL.md section 2: Cundall-Strack spring-dashpot, Coulomb cap, the
 // stick rule (u_t integrated while sticking or unloading, frozen while sliding and loading),
 // torques with the radius as lever arm.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// The random initial state (MODEL.md section 1): N/4 disks of each diameter 0.7, 0.8, 0.9,
+// The random initial state (docs/MODEL.md section 1): N/4 disks of each diameter 0.7, 0.8, 0.9,
 // 1.0, the box side from phi, reproducible from the seed, and its overlaps relaxed by FIRE.
 #include <gtest/gtest.h>
 
@@ -32,7 +32,7 @@ TEST(InitialState, QuarterOfEachDiameterAndBoxFromPhi) {
     }
     EXPECT_EQ(count, (std::map<double, int>{{0.7, int(n / 4)}, {0.8, int(n / 4)}, {0.9, int(n / 4)}, {1.0, int(n / 4)}}));
     EXPECT_NEAR(area / box.area(), 0.82, 1e-13);
-    // MODEL.md: mean sigma^2 = 0.735, L = sqrt(N pi 0.735 / (4 phi)).
+    // docs/MODEL.md: mean sigma^2 = 0.735, L = sqrt(N pi 0.735 / (4 phi)).
     EXPECT_NEAR(box.length, std::sqrt(double(n) * std::numbers::pi * 0.735 / (4 * 0.82)), 1e-12);
     EXPECT_EQ(box.offset, 0.0);
   }

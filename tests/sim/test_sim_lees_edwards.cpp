@@ -1,4 +1,4 @@
-// Lees-Edwards boundaries (MODEL.md section 3): peculiar velocity kept across the boundary,
+// Lees-Edwards boundaries (docs/MODEL.md section 3): peculiar velocity kept across the boundary,
 // image-independent pair separations, a neighbour list that misses no contact at any offset,
 // and contact history that survives rebuilds and boundary crossings.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Conservation laws of an isolated frictional cluster without shear (MODEL.md section 2):
+// Conservation laws of an isolated frictional cluster without shear (docs/MODEL.md section 2):
 // Newton's third law makes the total linear momentum exact; the radius lever arm makes the
 // total angular momentum sum(r x p) + sum(I omega) change at the rate sum_contacts(-delta f_t)
 // (the contact point sits at sigma_i/2 from i and sigma_j/2 from j, r = sigma_ij - delta apart).

@@ -1,4 +1,4 @@
-// Observables of MODEL.md section 5: contact stresses (paper Eqs. 1-2) against a brute-force
+// Observables of docs/MODEL.md section 5: contact stresses (paper Eqs. 1-2) against a brute-force
 // pair sum, kinetic parts, coordination number and the recursive removal of rattlers.
 #include <gtest/gtest.h>
 

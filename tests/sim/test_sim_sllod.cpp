@@ -1,4 +1,4 @@
-// SLLOD with Lees-Edwards boundaries (paper Eqs. 3-4, MODEL.md section 3): a dilute
+// SLLOD with Lees-Edwards boundaries (paper Eqs. 3-4, docs/MODEL.md section 3): a dilute
 // frictionless gas keeps a zero mean peculiar velocity in every y-slab, and its lab-frame
 // profile, measured from the particles' displacements, is the imposed shear_rate * y; a
 // dense packing under positive shear has S > 0, P > 0.

@@ -3,7 +3,7 @@
 // partner's owner after a barrier. Every thread count must give the forces of one thread up
 // to the order of the sums (round-off), the same u_t update exactly, and the same bits on a
 // second call with the same thread count. The fused first kick + drift + wrap of sllod.hpp
-// is checked against the SLLOD update written out again (paper Eqs. 3-4, MODEL.md section 3).
+// is checked against the SLLOD update written out again (paper Eqs. 3-4, docs/MODEL.md section 3).
 #include <gtest/gtest.h>
 
 #include <algorithm>
