@@ -115,3 +115,35 @@ TEST(EnergyBalance, BreaksWhenTheTimeStepIsTooLarge) {
   EXPECT_GT(std::fabs(residual(0.2, 1.0, 2000)), 0.10);
   EXPECT_THROW(parse_config("[integrator]\ndt = 0.2\n", "test"), ConfigError);
 }
+
+// The kinetic part of the shear work, -rate m sum u_x u_y (docs/MODEL.md sections 3 and 5):
+// in a dilute gas heated by shear it carries most of the work, so a balance without it
+// cannot close. Frictionless and undamped, so nothing is dissipated and W = dH to Verlet
+// accuracy; the residual of the books without the kinetic part is measured beside it.
+TEST(EnergyBalance, DiluteGasWorkHasItsKineticPart) {
+  RunConfig c = parse_config("[system]\nN = 400\nphi = 0.30\nseed = 5\n[contact]\nmu = 0\neta_n = 0\neta_t = 0\n", "test");
+  Simulation sim = simulation_from_seed(c);
+  const double rate = 0.05;
+  auto stored = [&] {
+    sim.refresh_forces(rate, true);
+    const Observables o = measure(sim);
+    return o.kinetic_energy + o.rotational_energy + o.elastic_energy;
+  };
+  for (int s = 0; s < 4000; ++s) sim.sllod_step(rate, false);  // strain 10: the gas heats
+  const double w0 = sim.shear_work, h0 = stored();
+  double kinetic = 0;  // dt rate m sum u_x u_y, step by step from the state
+  for (int s = 0; s < 4000; ++s) {
+    double sum_uxuy = 0;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) sum_uxuy += sim.particles().ux[i] * sim.particles().uy[i];
+    sim.sllod_step(rate, false);
+    double after = 0;
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) after += sim.particles().ux[i] * sim.particles().uy[i];
+    kinetic += sim.params().dt * rate * 0.5 * (sum_uxuy + after);
+  }
+  const double w = sim.shear_work - w0, dh = stored() - h0;
+  ASSERT_GT(w, 0.0);
+  std::printf("dilute gas: W = %.4g, dH = %.4g, kinetic part %.4g\n", w, dh, -kinetic);
+  EXPECT_NEAR(sim.dissipated_energy, 0.0, 1e-12);
+  EXPECT_LT(std::fabs((w - dh) / w), 0.02);
+  EXPECT_GT(std::fabs(-kinetic / w), 0.2) << "the test must be in the regime where the kinetic part matters";
+}
