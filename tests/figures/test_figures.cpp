@@ -3,6 +3,8 @@
 // formats follow the extension, kinds without data refuse, and report.md embeds the figures.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -132,8 +134,11 @@ TEST_F(Figures, FitWithFiguresDrawsAndEmbedsEveryKind) {
   ASSERT_EQ(f.report.per_mu.size(), report_->per_mu.size());
   for (std::size_t i = 0; i < f.report.per_mu.size(); ++i) {
     ASSERT_EQ(bool(f.report.per_mu[i].phi_S), bool(report_->per_mu[i].phi_S));
+    // Two fits of one data set agree to round-off, not bit for bit: the fit's iterations
+    // depend on heap addresses at the last bits (ASLR; identical under `setarch -R`).
     if (f.report.per_mu[i].phi_S) {
-      EXPECT_EQ(f.report.per_mu[i].phi_S->value, report_->per_mu[i].phi_S->value);
+      EXPECT_NEAR(f.report.per_mu[i].phi_S->value, report_->per_mu[i].phi_S->value,
+                  1e-9 * std::fabs(report_->per_mu[i].phi_S->value));
     }
   }
   fs::remove_all(dir);
