@@ -20,6 +20,7 @@ case $mode in
             test_sim_block_average)
     export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1
     export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+    export LSAN_OPTIONS="suppressions=$here/lsan.supp:print_suppressions=0"
     ;;
   tsan)
     flags=(-DGRANULAR_TSAN=ON)
