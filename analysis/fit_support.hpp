@@ -4,6 +4,7 @@
 #include <ceres/ceres.h>
 
 #include <array>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -60,6 +61,16 @@ std::array<double, 3> residual_scale(const std::vector<std::array<double, 3>>& e
                                      const std::vector<double>& hat);
 // Covariance diag(s) R diag(s).
 Mat3 scaled(const Mat3& R, const std::array<double, 3>& s);
+
+// One point of a residual bootstrap (docs/ANALYSIS.md): S and P, fitted on a log scale,
+// become the model (data less residual e_i times the relative error) plus the residual e_j
+// of a point drawn with replacement; the relative errors are kept.
+template <class Point>
+void resample_stresses(Point& p, const double* e_i, const double* e_j) {
+  const double relS = p.S.error / p.S.value, relP = p.P.error / p.P.value;
+  p.S.value *= std::exp((e_j[0] - e_i[0]) * relS), p.S.error = relS * p.S.value;
+  p.P.value *= std::exp((e_j[1] - e_i[1]) * relP), p.P.error = relP * p.P.value;
+}
 
 // Sample standard deviation of bootstrap replicates (empty for fewer than 2).
 std::optional<double> spread(const std::vector<double>& replicates);

@@ -154,11 +154,8 @@ std::vector<std::vector<double>> residual_bootstrap(const Data& D, const Params&
   for (int b = 0; b < o.bootstrap; ++b) {
     Data R = D;
     for (std::size_t i = 0; i < n; ++i) {
-      auto& p = R.pts[i];
       const std::size_t j = pick(rng);
-      const double relS = p.S.error / p.S.value, relP = p.P.error / p.P.value;
-      p.S.value *= std::exp((e[j][0] - e[i][0]) * relS), p.S.error = relS * p.S.value;
-      p.P.value *= std::exp((e[j][1] - e[i][1]) * relP), p.P.error = relP * p.P.value;
+      detail::resample_stresses(R.pts[i], e[i].data(), e[j].data());
     }
     Solved s = solve(R, best, o, false);
     if (!s.converged) continue;

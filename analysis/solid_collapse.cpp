@@ -270,10 +270,7 @@ std::vector<std::vector<double>> residual_bootstrap(const Data& D, const Params&
     for (std::size_t i = 0; i < n; ++i) {
       auto& p = R.pts[i];
       const std::size_t j = pick(rng);
-      const double relS = p.S.error / p.S.value, relP = p.P.error / p.P.value;
-      // model = data - residual * sigma; replicate = model + residual_j * sigma
-      p.S.value *= std::exp((e[j][0] - e[i][0]) * relS), p.S.error = relS * p.S.value;
-      p.P.value *= std::exp((e[j][1] - e[i][1]) * relP), p.P.error = relP * p.P.value;
+      detail::resample_stresses(p, e[i].data(), e[j].data());
       if (dims[i] == 3) p.Z.value += ((dims[j] == 3 ? e[j][2] : e[with_Z[pickZ(rng)]][2]) - e[i][2]) * p.Z.error;
     }
     Solved r = solve(R, best, o, false);
