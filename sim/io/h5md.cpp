@@ -84,6 +84,13 @@ std::size_t prefix_length(const Error& e) {
 
 }  // namespace
 
+std::string spare_path(const std::string& path) { return path + ".tmp"; }
+
+void remove_spare(const std::string& path) {
+  std::error_code ec;
+  fs::remove(spare_path(path), ec);
+}
+
 void (*Writer::commit_stage_hook)(const char*) = nullptr;
 
 Writer::Writer(std::string path, FileHeader header) : path_(std::move(path)) {
@@ -95,14 +102,10 @@ Writer::Writer(std::string path) : path_(std::move(path)) {
   Reader r(path_);
   series_names_ = r.series_names();
   // A spare left by a kill may be half written: the first commit copies PATH afresh.
-  std::error_code ec;
-  fs::remove(path_ + ".tmp", ec);
+  remove_spare(path_);
 }
 
-Writer::~Writer() {
-  std::error_code ec;
-  fs::remove(path_ + ".tmp", ec);
-}
+Writer::~Writer() { remove_spare(path_); }
 
 void Writer::add_series(std::int64_t step, double time, const std::vector<double>& values) {
   if (values.size() != series_names_.size())
@@ -302,7 +305,7 @@ Location Writer::open_spare(const std::string& spare) {
 }
 
 void Writer::commit() {
-  const std::string spare = path_ + ".tmp";
+  const std::string spare = spare_path(path_);
   std::error_code ec;
   // Whatever fails below (disk full, file size limit, unwritable directory), PATH keeps its
   // last commit and the partial spare is removed.

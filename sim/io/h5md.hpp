@@ -80,6 +80,11 @@ struct Table {
 // A process killed at any moment leaves PATH as it was after its last commit; PATH.tmp is
 // then stale and is removed on resume. Where the spare cannot be used (the file system has
 // no exchange, a reader holds the spare open, a commit failed) the commit copies PATH whole.
+// The spare of the file at `path` (PATH.tmp), and its removal: a stale spare left by a kill
+// is dropped by whoever next opens or finds the file.
+std::string spare_path(const std::string& path);
+void remove_spare(const std::string& path);
+
 class Writer {
  public:
   // Starts a new file; nothing exists at `path` until the first commit.

@@ -81,8 +81,7 @@ bool RunDriver::prepare() {
     auto summary = r->attrs("summary");
     if (summary.count("completed") && summary.at("completed") == 1.0) {
       // A kill after the last commit leaves the spare beside the finished file (docs/FORMAT.md).
-      std::error_code ec;
-      fs::remove(out + ".tmp", ec);
+      h5md::remove_spare(out);
       return false;
     }
     if (!r->has_checkpoint()) throw std::runtime_error(out + ": /checkpoint missing, cannot resume (use --overwrite)");
